@@ -1,0 +1,36 @@
+# Two entry points for a fresh machine (Python 3.11 + make):
+#   make book   install into .venv if needed, execute every chapter, render _build/html
+#   make test   install into .venv if needed, unit tests + nbval over every chapter
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+export MPLBACKEND := Agg
+export PYDEVD_DISABLE_FILE_VALIDATION := 1
+
+.PHONY: book test unit nbval install clean
+
+install: $(STAMP)
+
+$(STAMP): requirements.txt pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -r requirements.txt
+	$(PY) -m pip install --quiet --no-deps --no-build-isolation -e .
+	touch $(STAMP)
+
+book: $(STAMP)
+	$(VENV)/bin/jupyter-book build . -W -n --keep-going
+	@echo "Book written to _build/html/index.html"
+
+unit: $(STAMP)
+	$(PY) -m pytest tests
+
+nbval: $(STAMP)
+	$(PY) -m pytest --nbval book --nbval-sanitize-with book/sanitize.cfg -p no:cacheprovider
+
+test: $(STAMP)
+	$(PY) -m pytest tests --nbval book --nbval-sanitize-with book/sanitize.cfg -p no:cacheprovider
+
+clean:
+	rm -rf _build

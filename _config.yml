@@ -1,0 +1,39 @@
+title: "lvlib: re-deriving Kim (2018), launch-vehicle ascent guidance and robust control"
+author: lvlib contributors
+copyright: "2026"
+only_build_toc_files: true
+exclude_patterns:
+  - .venv/*
+  - .venv/**
+  - _build/**
+  - tests/**
+  - lvlib/**
+  - scripts/**
+  - data/**
+  - .ci/**
+  - "**/.pytest_cache/**"
+  - "**/.ipynb_checkpoints/**"
+  - README.md
+execute:
+  execute_notebooks: force
+  timeout: 600
+  allow_errors: false
+  stderr_output: remove-warn
+bibtex_bibfiles:
+  - book/references.bib
+sphinx:
+  config:
+    bibtex_reference_style: author_year
+    numfig: true
+    math_numfig: true
+    suppress_warnings: ["mystnb.unknown_mime_type"]
+    html_show_copyright: false
+parse:
+  myst_enable_extensions:
+    - amsmath
+    - dollarmath
+    - colon_fence
+    - deflist
+html:
+  use_issues_button: false
+  use_repository_button: false
