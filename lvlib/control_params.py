@@ -1,0 +1,204 @@
+"""Every assumed Chapter-4 value in one place, each with its provenance.
+
+The dissertation (Kim 2018, section 4.1) gives only the rigid-body coefficients
+``mu_alpha = 3.22 1/s^2`` and ``mu_c = 7.07 1/s^2`` and the uncertainty ranges of
+Table 4.1.  The bending-mode gains, frequencies and damping, the actuator
+bandwidth and damping, and all LQG/LQI weights are *not* given; the values here
+were chosen (and, for the weights, calibrated to the reported nominal margins)
+by this reproduction.  :data:`PROVENANCE` lists every value as a row
+``(name, value, unit, provenance)`` for the book.
+
+Nothing in this module is mutable: the plant defaults live in the frozen
+:class:`PlantDefaults` instance :data:`PLANT`, the uncertainty ranges in
+:data:`UNCERTAINTY`, the specifications in :data:`SPEC` and the controller
+weights in :data:`LQG_WEIGHTS`, :data:`LQI_PI1_WEIGHTS` and
+:data:`LQI_PI2_WEIGHTS`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+__all__ = [
+    "PlantDefaults",
+    "UncertaintyRanges",
+    "Specification",
+    "LQGWeights",
+    "LQIWeights",
+    "PLANT",
+    "UNCERTAINTY",
+    "SPEC",
+    "LQG_WEIGHTS",
+    "LQI_PI1_WEIGHTS",
+    "LQI_PI2_WEIGHTS",
+    "DISSERTATION_TABLE_4_2",
+    "DISSERTATION_TEXT_MARGINS",
+    "PROVENANCE",
+]
+
+
+@dataclass(frozen=True)
+class PlantDefaults:
+    """Nominal pitch-plane plant data (eq. 4.1-4.8).
+
+    Attributes
+    ----------
+    mu_alpha : float
+        Aerodynamic moment coefficient [1/s^2] (eq. 4.1); unstable pole at
+        ``sqrt(mu_alpha)`` rad/s.
+    mu_c : float
+        Control moment coefficient [1/s^2] (eq. 4.1).
+    K : tuple of float
+        Numerators of the three bending modes, eq. (4.4) as printed
+        ``K_i / (s^2 + 2 zeta_i omega_i s + omega_i^2)`` [1/s^2].
+    omega : tuple of float
+        Bending-mode natural frequencies [rad/s].
+    zeta : tuple of float
+        Bending-mode damping ratios [-].
+    omega_act : float
+        Actuator natural frequency [rad/s] (eq. 4.6).
+    zeta_act : float
+        Actuator damping ratio [-] (eq. 4.6).
+    """
+
+    mu_alpha: float = 3.22
+    mu_c: float = 7.07
+    K: tuple[float, float, float] = (30.0, -12.0, 7.5)
+    omega: tuple[float, float, float] = (30.0, 82.8, 162.0)
+    zeta: tuple[float, float, float] = (0.01, 0.01, 0.01)
+    omega_act: float = 30.0
+    zeta_act: float = 0.7
+
+
+@dataclass(frozen=True)
+class UncertaintyRanges:
+    """Relative half-widths of the uncertain parameters (section 4.1.1, Table 4.1).
+
+    A parameter ``p`` with nominal ``p0`` and half-width ``r`` varies as
+    ``p = p0 (1 + r delta)`` with ``delta in [-1, 1]``.
+    """
+
+    mu_alpha: float = 0.10
+    mu_c: float = 0.10
+    K: float = 0.40
+    omega: float = 0.25
+    zeta: float = 0.30
+
+
+@dataclass(frozen=True)
+class Specification:
+    """Design specification of section 4.1.3."""
+
+    grm_max_db: float = -6.0  #: gain reduction margin must be <= this [dB]
+    pm_min_deg: float = 25.0  #: phase margin must be >= this [deg]
+
+
+@dataclass(frozen=True)
+class LQGWeights:
+    """Weights of the set-point LQG (eq. 4.9-4.13).
+
+    LQR: ``J = int(q_theta theta_m^2 + q_rate theta_dot^2 + r u^2) dt`` with
+    ``r = 1``.  Kalman filter: process noise of intensity ``w_proc`` entering
+    through the input matrix ``B`` plus ``w_rigid`` on the rigid-body states
+    ``(theta_dot, theta)``; measurement noise of intensity ``v_meas`` on ``theta_m``.
+    """
+
+    q_theta: float
+    q_rate: float
+    w_proc: float
+    w_rigid: float
+    v_meas: float = 1.0
+
+
+@dataclass(frozen=True)
+class LQIWeights:
+    """Weights of the LQI (eq. 4.14-4.20) and of its Kalman filter.
+
+    ``PI = int(p1 e^2 + p2 y_dot^2 + r nu^2) dt`` with ``r = 1``; ``p2 = 0`` gives PI1
+    (eq. 4.19), ``p2 > 0`` gives PI2 (eq. 4.20).  Kalman weights as in
+    :class:`LQGWeights`.
+    """
+
+    p1: float
+    p2: float
+    w_proc: float
+    w_rigid: float
+    v_meas: float = 1.0
+
+
+PLANT = PlantDefaults()
+UNCERTAINTY = UncertaintyRanges()
+SPEC = Specification()
+
+# Calibrated weights: found by lvlib.lqg.calibrate_* (a two-parameter search on
+# the nominal plant) so that the nominal GRM/PM equal the dissertation's quoted
+# values.  They are calibration, not data from the dissertation.
+LQG_WEIGHTS = LQGWeights(q_theta=30.0, q_rate=0.0, w_proc=1.0, w_rigid=0.0)
+LQI_PI1_WEIGHTS = LQIWeights(p1=30.0, p2=0.0, w_proc=1.0, w_rigid=0.0)
+LQI_PI2_WEIGHTS = LQIWeights(p1=30.0, p2=5.0, w_proc=1.0, w_rigid=0.0)
+
+#: Table 4.2 of the dissertation: (method, case, GRM dB, GM dB, PM deg).
+DISSERTATION_TABLE_4_2: tuple[tuple[str, str, float, float, float], ...] = (
+    ("2-DOF H-inf", "nominal", -6.02, 10.14, 25.68),
+    ("LQI", "nominal", -6.85, 12.87, 25.3),
+    ("Two-loop", "nominal", -4.94, 9.66, 21.2),
+    ("2-DOF H-inf", "worst of 50", -4.90, 3.21, 22.13),
+    ("LQI", "worst of 50", -5.14, -1.54, 21.45),
+    ("Two-loop", "worst of 50", -3.24, -0.97, 15.27),
+)
+
+#: Nominal margins quoted in the text of section 4.2: design -> (GRM dB, PM deg).
+DISSERTATION_TEXT_MARGINS: dict[str, tuple[float, float]] = {
+    "set-point LQG": (-6.66, 26.6),  # section 4.2.1, Fig. 4.8(b)
+    "LQI PI1": (-5.6, 23.4),  # section 4.2.2, Fig. 4.10(b)
+    "LQI PI2": (-6.86, 25.3),  # section 4.2.2, Fig. 4.11(b); Table 4.2 says -6.85
+}
+
+
+def _provenance() -> tuple[tuple[str, object, str, str], ...]:
+    p, u = PLANT, UNCERTAINTY
+    rows: list[tuple[str, object, str, str]] = [
+        ("mu_alpha", p.mu_alpha, "1/s^2", "dissertation sec. 4.1.1"),
+        ("mu_c", p.mu_c, "1/s^2", "dissertation sec. 4.1.1"),
+    ]
+    for i in range(3):
+        rows += [
+            (f"K{i + 1}", p.K[i], "1/s^2",
+             "assumed (notes); sign of K1 = sign of mu_c" if i == 0 else "assumed (notes)"),
+            (f"omega{i + 1}", p.omega[i], "rad/s",
+             "assumed ~ omega_act (notes)" if i == 0 else "assumed, free-free ratio 1:2.76:5.40"),
+            (f"zeta{i + 1}", p.zeta[i], "-", "assumed, light damping (notes)"),
+        ]
+    rows += [
+        ("omega_act", p.omega_act, "rad/s", "assumed ~ omega1 so Fig. 4.4 appears (notes)"),
+        ("zeta_act", p.zeta_act, "-", "assumed (notes)"),
+        ("dmu_alpha", u.mu_alpha, "rel.", "dissertation sec. 4.1.1 (+-10 %)"),
+        ("dmu_c", u.mu_c, "rel.", "dissertation sec. 4.1.1 (+-10 %)"),
+        ("dK", u.K, "rel.", "dissertation Table 4.1 (+-40 %)"),
+        ("domega", u.omega, "rel.", "dissertation Table 4.1 (+-25 %)"),
+        ("dzeta", u.zeta, "rel.", "dissertation Table 4.1 (+-30 %)"),
+        ("GRM_max", SPEC.grm_max_db, "dB", "dissertation sec. 4.1.3"),
+        ("PM_min", SPEC.pm_min_deg, "deg", "dissertation sec. 4.1.3"),
+    ]
+    for name, w in (("LQG", LQG_WEIGHTS),):
+        rows += [
+            (f"{name} q_theta", w.q_theta, "1/rad^2", "calibrated to GRM -6.66 dB, PM 26.6 deg"),
+            (f"{name} q_rate", w.q_rate, "s^2/rad^2", "chosen"),
+            (f"{name} w_proc", w.w_proc, "-", "calibrated to GRM -6.66 dB, PM 26.6 deg"),
+            (f"{name} w_rigid", w.w_rigid, "-", "chosen"),
+            (f"{name} v_meas", w.v_meas, "-", "chosen (normalization)"),
+        ]
+    for name, w, tgt in (("LQI-PI1", LQI_PI1_WEIGHTS, "GRM -5.6 dB, PM 23.4 deg"),
+                         ("LQI-PI2", LQI_PI2_WEIGHTS, "GRM -6.86 dB, PM 25.3 deg")):
+        rows += [
+            (f"{name} p1", w.p1, "1/rad^2", f"calibrated to {tgt}"),
+            (f"{name} p2", w.p2, "s^2/rad^2",
+             "0 by definition of PI1" if w.p2 == 0 else f"calibrated to {tgt}"),
+            (f"{name} w_proc", w.w_proc, "-", "chosen"),
+            (f"{name} w_rigid", w.w_rigid, "-", "chosen"),
+            (f"{name} v_meas", w.v_meas, "-", "chosen (normalization)"),
+        ]
+    return tuple(rows)
+
+
+#: Every assumed value as ``(name, value, unit, provenance)``.
+PROVENANCE: tuple[tuple[str, object, str, str], ...] = _provenance()
