@@ -1,0 +1,59 @@
+"""Array back-ends so that one model definition serves NumPy and CasADi.
+
+The atmosphere, aerodynamic tables, wind profiles and the 3-DOF equations of motion are written
+once against a tiny namespace (``sin``, ``exp``, ``where`` ...).  :data:`NUMPY` evaluates them on
+arrays; :data:`CASADI` builds symbolic expressions for the reference optimizer, so the optimizer and
+the re-integration use *the same* model, bit for bit in exact arithmetic.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from types import SimpleNamespace
+
+import numpy as np
+
+__all__ = ["NUMPY", "CASADI", "Backend"]
+
+
+@dataclass(frozen=True)
+class Backend:
+    """A minimal math namespace; ``where(c, a, b)`` is ``a`` where ``c`` holds, else ``b``."""
+
+    name: str
+    ns: SimpleNamespace
+
+    def __getattr__(self, item):  # pragma: no cover - trivial delegation
+        return getattr(self.ns, item)
+
+
+NUMPY = Backend(
+    "numpy",
+    SimpleNamespace(
+        sin=np.sin, cos=np.cos, tan=np.tan, exp=np.exp, log=np.log, sqrt=np.sqrt,
+        arctan2=np.arctan2, arcsin=np.arcsin, arccos=np.arccos, where=np.where,
+        fmax=np.maximum, fmin=np.minimum, power=np.power,
+    ),
+)
+
+
+def _casadi_backend() -> Backend:
+    import casadi as ca
+
+    return Backend(
+        "casadi",
+        SimpleNamespace(
+            sin=ca.sin, cos=ca.cos, tan=ca.tan, exp=ca.exp, log=ca.log, sqrt=ca.sqrt,
+            arctan2=ca.atan2, arcsin=ca.asin, arccos=ca.acos, where=ca.if_else,
+            fmax=ca.fmax, fmin=ca.fmin, power=ca.power,
+        ),
+    )
+
+
+class _LazyCasadi:
+    """Import CasADi only when the symbolic back-end is first used."""
+
+    def __getattr__(self, item):
+        return getattr(_casadi_backend(), item)
+
+
+CASADI = _LazyCasadi()

@@ -1,0 +1,163 @@
+"""Aerodynamic coefficient tables and air-data quantities (dissertation eq. 2.8-2.16).
+
+The dissertation gives no aerodynamic data.  :func:`default_aero_table` is a generic slender
+two-stage launcher (fineness ratio about 15, ogive nose): a drag rise from 0.30 to 0.62 through the
+transonic region and a supersonic decay, and a normal-force slope of 2.2-3.1 per radian, the shape
+and magnitudes of published launcher data (e.g. NASA SP-8036 {cite}`nasa_sp8036`).  Tables are
+interpolated with a monotone piecewise-cubic (PCHIP) so that the interpolant has no overshoot and a
+continuous slope; the same piecewise polynomials are used by the symbolic (CasADi) back-end.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+from scipy.interpolate import PchipInterpolator
+
+from ._backend import NUMPY
+
+__all__ = [
+    "AeroTable",
+    "default_aero_table",
+    "air_data",
+    "AirData",
+    "aero_angles",
+]
+
+
+@dataclass(frozen=True)
+class AeroTable:
+    """Mach-indexed coefficient table.
+
+    Attributes
+    ----------
+    mach : tuple of float
+        Strictly increasing Mach breakpoints, starting at 0.
+    cd : tuple of float
+        Axial (drag) coefficient C_D at zero angle of attack [-].
+    cn_alpha : tuple of float
+        Normal-force slope C_N_alpha [1/rad]; C_Y_beta = C_N_alpha for an axisymmetric body.
+    """
+
+    mach: tuple[float, ...]
+    cd: tuple[float, ...]
+    cn_alpha: tuple[float, ...]
+    provenance: str = field(default="", compare=False)
+
+    def __post_init__(self):
+        m = np.asarray(self.mach, float)
+        if not (len(m) == len(self.cd) == len(self.cn_alpha) and len(m) >= 3):
+            raise ValueError("AeroTable: mach, cd and cn_alpha need the same length >= 3")
+        if np.any(np.diff(m) <= 0) or m[0] != 0.0:
+            raise ValueError("AeroTable: mach must start at 0 and increase strictly")
+        if np.any(np.asarray(self.cd) <= 0) or np.any(np.asarray(self.cn_alpha) <= 0):
+            raise ValueError("AeroTable: coefficients must be positive")
+
+    @property
+    def mach_max(self) -> float:
+        """Largest tabulated Mach number."""
+        return float(self.mach[-1])
+
+    @cached_property
+    def _pchip(self) -> tuple[PchipInterpolator, PchipInterpolator]:
+        m = np.asarray(self.mach, float)
+        return PchipInterpolator(m, np.asarray(self.cd)), PchipInterpolator(m, np.asarray(self.cn_alpha))
+
+    def _check(self, M) -> np.ndarray:
+        M = np.asarray(M, dtype=float)
+        if not np.all(np.isfinite(M)):
+            raise ValueError("AeroTable: Mach number must be finite")
+        if np.any(M < 0.0) or np.any(M > self.mach_max):
+            raise ValueError(
+                f"AeroTable: Mach number outside the table [0, {self.mach_max:g}]: "
+                f"range [{M.min():.4f}, {M.max():.4f}]"
+            )
+        return M
+
+    def drag_coefficient(self, M) -> np.ndarray:
+        """C_D(M) [-] by PCHIP interpolation; ValueError outside the table."""
+        return self._pchip[0](self._check(M))
+
+    def normal_force_slope(self, M) -> np.ndarray:
+        """C_N_alpha(M) [1/rad] by PCHIP interpolation; ValueError outside the table."""
+        return self._pchip[1](self._check(M))
+
+    def symbolic(self, M, which: str = "cd"):
+        """The same PCHIP interpolant as a CasADi expression of ``M`` (no range check).
+
+        Beyond the last breakpoint the last cubic piece is extrapolated.
+        """
+        import casadi as ca
+
+        pp = self._pchip[0 if which == "cd" else 1]
+        x, c = pp.x, pp.c
+        out = None
+        for k in range(len(x) - 1):
+            dx = M - x[k]
+            piece = ((c[0, k] * dx + c[1, k]) * dx + c[2, k]) * dx + c[3, k]
+            out = piece if out is None else ca.if_else(M >= x[k], piece, out)
+        return out
+
+
+def default_aero_table() -> AeroTable:
+    """Generic slender launcher, Mach 0-10 (see module docstring for provenance)."""
+    return AeroTable(
+        mach=(0.0, 0.4, 0.6, 0.8, 0.9, 1.0, 1.1, 1.2, 1.4, 1.7, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0),
+        cd=(0.30, 0.29, 0.29, 0.31, 0.38, 0.55, 0.62, 0.61, 0.57, 0.51, 0.46, 0.40, 0.36, 0.31, 0.28, 0.26, 0.25, 0.24),
+        cn_alpha=(2.20, 2.22, 2.25, 2.35, 2.50, 2.80, 3.05, 3.10, 3.00, 2.85, 2.75, 2.62, 2.52, 2.40, 2.32, 2.27, 2.22, 2.20),
+        provenance="generic slender launcher, shape of NASA SP-8036 data; chosen, not from the dissertation",
+    )
+
+
+@dataclass(frozen=True)
+class AirData:
+    """Air-relative quantities (arrays).
+
+    Attributes
+    ----------
+    v_rel : air-relative speed [m/s]
+    mach : Mach number [-]
+    q : dynamic pressure [Pa] (eq. 2.13)
+    """
+
+    v_rel: np.ndarray
+    mach: np.ndarray
+    q: np.ndarray
+
+
+def air_data(v_rel_vec, rho, a) -> AirData:
+    """Speed, Mach number and dynamic pressure from the air-relative velocity (eq. 2.12-2.13).
+
+    Parameters
+    ----------
+    v_rel_vec : array_like, shape (..., 3)
+        Air-relative velocity V - V_wind [m/s] (eq. 2.8), any frame.
+    rho, a : array_like
+        Density [kg/m^3] and speed of sound [m/s].
+    """
+    v = np.linalg.norm(np.asarray(v_rel_vec, float), axis=-1)
+    return AirData(v, v / np.asarray(a), 0.5 * np.asarray(rho) * v**2)
+
+
+def aero_angles(v_rel_body, xp=NUMPY):
+    """Angle of attack, sideslip and total angle of attack from the body-axis air velocity.
+
+    Parameters
+    ----------
+    v_rel_body : tuple (u, v, w)
+        Air-relative velocity components in body axes [m/s] (eq. 2.9).
+
+    Returns
+    -------
+    alpha, beta, alpha_total : rad
+        ``alpha = atan2(w, u)`` (eq. 2.10 as corrected), ``beta = asin(v / V)`` (eq. 2.11) and
+        ``alpha_T = atan2(sqrt(v^2 + w^2), u)``, the angle between the body axis and the air-relative
+        velocity (the load measure of eq. 3.32).
+    """
+    u, v, w = v_rel_body
+    V = xp.sqrt(u * u + v * v + w * w)
+    alpha = xp.arctan2(w, u)
+    beta = xp.arcsin(v / V)
+    alpha_t = xp.arctan2(xp.sqrt(v * v + w * w + 1e-300), u)
+    return alpha, beta, alpha_t

@@ -1,0 +1,530 @@
+"""2-DOF H-infinity synthesis with model reference (section 4.3.2, Fig. 4.15, eq. 4.28 / 4.31).
+
+Sign convention (eq. 4.25-4.28): the controller is ``u = K_r r + K_y y`` (positive feedback),
+so ``S = 1 / (1 - G K_y)`` and the classical margins are those of the loop ``L = -G K_y``.
+This is also the convention of :func:`control.lft` and of SB10AD (``u = K y_meas``), so the
+2-DOF controller returned by the synthesis is ``K = [K_r, K_y]`` without sign changes.
+
+Generalized plant (Fig. 4.15): exogenous inputs ``w = [r, d]`` (reference, output
+disturbance ``y = G u + d``), control ``u``; performance outputs ``z1 = W_p (y - M r)``,
+``z2 = W_u u`` and optionally ``z3 = W_T y`` (eq. 4.31); measurements ``[r, y]``.
+
+Numerical regularization (all values in :class:`HinfSettings`, with provenance):
+
+* Weights must be strictly stable (:func:`lvlib.weights.check_weight`): a pure integrator is
+  replaced by ``1/(s + eps)`` by the caller; SB10AD fails at once otherwise.
+* The generalized plant is pre-checked against SB10AD's assumptions (A1)-(A4) -- D12 full
+  column rank, D21 full row rank, stabilizability/detectability, no generalized-plant pole or
+  invariant zero of (A, B2, C1, D12) / (A, B1, C2, D21) on the imaginary axis -- because some
+  violations (D12 = 0, an undamped mode) make SB10AD iterate for minutes without an error.
+* SB10AD runs in a forked child process with a wall-clock bound (``timeout_s``).
+* gamma_opt is found by :func:`control.hinfsyn` (SB10AD, bisection then scan); the controller
+  used is the suboptimal one at ``backoff * gamma_opt`` (SB10AD ``job=4``), because the
+  optimal-gamma controller has a pole near 5e8 rad/s (reproduction notes).
+"""
+from __future__ import annotations
+
+import multiprocessing as mp
+import time
+from dataclasses import dataclass, field
+
+import control
+import numpy as np
+import slycot
+
+from lvlib.weights import WeightSet, check_weight
+
+__all__ = [
+    "HinfSettings",
+    "HINF_SETTINGS",
+    "HinfResult",
+    "TwoDofDesign",
+    "generalized_plant",
+    "check_hinf_assumptions",
+    "hinfsyn_bounded",
+    "design_2dof",
+    "split_controller",
+    "reduce_controller",
+    "closed_loop_2dof",
+    "tzw_formula",
+    "hinf_norm",
+]
+
+
+@dataclass(frozen=True)
+class HinfSettings:
+    """Every numerical choice of the synthesis, with its provenance.
+
+    Attributes
+    ----------
+    backoff
+        Controller computed at ``backoff * gamma_opt`` (-).  Provenance: reproduction notes --
+        the gamma_opt controller had a pole near 5e8 rad/s, 1.01 gamma_opt gave ~256 rad/s.
+    gtol
+        SB10AD relative gamma tolerance (-).  Provenance: SB10AD's documented default
+        sqrt(machine eps) ~ 1.5e-8 made no difference in trials; 1e-6 is used.
+    timeout_s
+        Wall-clock bound of one SB10AD call (s).  Provenance: solves take 0.05-0.4 s here.
+    jw_tol
+        A pole or invariant zero with ``|Re| <= jw_tol * max(1, |lambda|)`` counts as lying on
+        the imaginary axis (-).  Provenance: SB10AD uses sqrt(eps) ~ 1.5e-8 for rank tests;
+        the lightly damped bending modes have ``|Re|/|lambda| = zeta >= 0.007``.
+    rank_tol
+        Relative singular-value tolerance of the rank tests (-), SB10AD's sqrt(eps).
+    """
+
+    backoff: float = 1.01      # reproduction notes: gamma_opt controller pole ~5e8 rad/s
+    gtol: float = 1e-6         # SB10AD gamma tolerance; default sqrt(eps) gave the same gamma
+    timeout_s: float = 20.0    # solves take 0.05-0.4 s (reproduction notes)
+    jw_tol: float = 1e-9       # imaginary-axis test, well below zeta_i ~ 0.007-0.013
+    rank_tol: float = 1.5e-8   # sqrt(machine eps), as SB10AD
+
+
+HINF_SETTINGS = HinfSettings()
+
+
+@dataclass(frozen=True)
+class HinfResult:
+    """Output of one bounded SB10AD synthesis.
+
+    Attributes
+    ----------
+    K
+        Controller ``u = K y_meas`` (positive-feedback LFT convention).
+    closed_loop
+        ``F_l(P, K)`` from w to z.
+    gamma_opt
+        Estimated optimal gamma from SB10AD (bisection + scan) (-).
+    gamma_solve
+        Level at which K was computed, ``backoff * gamma_opt`` (-).
+    gamma_achieved
+        H-infinity norm of ``closed_loop`` recomputed by :func:`hinf_norm` (-).
+    rcond
+        SB10AD reciprocal condition estimates at the solve level.
+    max_pole
+        Largest modulus of a controller pole (rad/s).
+    """
+
+    K: control.StateSpace
+    closed_loop: control.StateSpace
+    gamma_opt: float
+    gamma_solve: float
+    gamma_achieved: float
+    rcond: tuple[float, ...]
+    max_pole: float
+
+
+@dataclass(frozen=True)
+class TwoDofDesign:
+    """A 2-DOF controller ``u = K_r r + K_y y`` for a SISO plant.
+
+    Attributes
+    ----------
+    K
+        The 1x2 controller, inputs ``[r, y]`` (shared states).
+    K_r, K_y
+        Its columns (same realization as K, not minimized).
+    order
+        Number of states of K.
+    synthesis
+        The :class:`HinfResult`, or ``None`` for controllers not obtained by synthesis.
+    weights
+        The :class:`~lvlib.weights.WeightSet`, or ``None``.
+    name
+        Label.
+    """
+
+    K: control.StateSpace
+    K_r: control.StateSpace
+    K_y: control.StateSpace
+    order: int
+    synthesis: HinfResult | None = None
+    weights: WeightSet | None = None
+    name: str = ""
+
+
+def _ss(sys: control.LTI) -> control.StateSpace:
+    """StateSpace realization of a SISO transfer function or state-space system."""
+    return sys if isinstance(sys, control.StateSpace) else control.tf2ss(sys)
+
+
+def _abcd(sys: control.LTI) -> tuple[np.ndarray, ...]:
+    s = _ss(sys)
+    n = s.nstates
+    A = np.asarray(s.A, float).reshape(n, n)
+    B = np.asarray(s.B, float).reshape(n, s.ninputs)
+    C = np.asarray(s.C, float).reshape(s.noutputs, n)
+    D = np.asarray(s.D, float).reshape(s.noutputs, s.ninputs)
+    return A, B, C, D
+
+
+def generalized_plant(G: control.LTI, weights: WeightSet) -> control.StateSpace:
+    """Generalized plant P of Fig. 4.15 (eq. 4.28), or of Fig. 4.16 (eq. 4.31) if ``W_T`` is set.
+
+    Parameters
+    ----------
+    G
+        SISO plant from the control u (TVC command, rad) to the measured output y (rad).
+    weights
+        ``W_p``, ``W_u``, ``M`` and optionally ``W_T``.
+
+    Returns
+    -------
+    control.StateSpace
+        Inputs ``[r, d, u]``, outputs ``[z1, z2, (z3,) r, y]``; states
+        ``[x_G, x_M, x_Wp, x_Wu, (x_WT)]``.  With ``K = [K_r, K_y]`` and ``u = K [r; y]``,
+        ``control.lft(P, K)`` is T_zw of eq. 4.28 / 4.31.
+
+    Raises
+    ------
+    ValueError
+        If G is not SISO or a weight is unusable (:func:`~lvlib.weights.check_weight`).
+    """
+    if G.ninputs != 1 or G.noutputs != 1:
+        raise ValueError(f"G must be SISO, got {G.noutputs}x{G.ninputs}")
+    check_weight(weights.W_p, "W_p")
+    check_weight(weights.W_u, "W_u", biproper=True)
+    check_weight(weights.M, "M")
+    if weights.W_T is not None:
+        check_weight(weights.W_T, "W_T")
+    Ag, Bg, Cg, Dg = _abcd(G)
+    Am, Bm, Cm, Dm = _abcd(weights.M)
+    Ap, Bp, Cp, Dp = _abcd(weights.W_p)
+    Au, Bu, Cu, Du = _abcd(weights.W_u)
+    blocks = [Ag, Am, Ap, Au]
+    if weights.W_T is not None:
+        At, Bt, Ct, Dt = _abcd(weights.W_T)
+        blocks.append(At)
+    sizes = [b.shape[0] for b in blocks]
+    n = sum(sizes)
+    off = np.concatenate([[0], np.cumsum(sizes)])
+    ig, im, ip, iu = (slice(off[i], off[i + 1]) for i in range(4))
+    nz = 3 if weights.W_T is not None else 2
+    A = np.zeros((n, n))
+    B = np.zeros((n, 3))             # columns: r, d, u
+    C = np.zeros((nz + 2, n))        # rows: z1, z2, (z3), r, y
+    D = np.zeros((nz + 2, 3))
+    # plant: y = Cg xg + Dg u + d
+    A[ig, ig] = Ag
+    B[ig, 2:3] = Bg
+    Cy = np.zeros((1, n)); Cy[:, ig] = Cg
+    Dy = np.array([[0.0, 1.0, Dg[0, 0]]])
+    # model reference: m = Cm xm + Dm r
+    A[im, im] = Am
+    B[im, 0:1] = Bm
+    # tracking error e = y - M r
+    Ce = Cy.copy(); Ce[:, im] -= Cm
+    De = Dy + np.array([[-Dm[0, 0], 0.0, 0.0]])
+    # z1 = W_p e
+    A[ip, :] += Bp @ Ce
+    A[ip, ip] += Ap
+    B[ip, :] = Bp @ De
+    C[0:1, :] = Dp @ Ce
+    C[0:1, ip] += Cp
+    D[0:1, :] = Dp @ De
+    # z2 = W_u u
+    A[iu, iu] = Au
+    B[iu, 2:3] = Bu
+    C[1:2, iu] = Cu
+    D[1, 2] = Du[0, 0]
+    if weights.W_T is not None:      # z3 = W_T y (eq. 4.31)
+        it = slice(off[4], off[5])
+        A[it, :] += Bt @ Cy
+        A[it, it] += At
+        B[it, :] = Bt @ Dy
+        C[2:3, :] = Dt @ Cy
+        C[2:3, it] += Ct
+        D[2:3, :] = Dt @ Dy
+    # measurements [r, y]
+    D[nz, 0] = 1.0
+    C[nz + 1:nz + 2, :] = Cy
+    D[nz + 1:nz + 2, :] = Dy
+    outputs = ["z1", "z2"] + (["z3"] if nz == 3 else []) + ["r_m", "y_m"]
+    return control.ss(A, B, C, D, inputs=["r", "d", "u"], outputs=outputs, name="P")
+
+
+def _on_axis(values: np.ndarray, tol: float) -> np.ndarray:
+    values = np.atleast_1d(values)
+    return values[np.abs(values.real) <= tol * np.maximum(1.0, np.abs(values))]
+
+
+def check_hinf_assumptions(P: control.StateSpace, nmeas: int, ncon: int,
+                           settings: HinfSettings = HINF_SETTINGS) -> None:
+    """Check SB10AD's assumptions (A1)-(A4) and raise a ValueError that says which one fails.
+
+    Parameters
+    ----------
+    P
+        Generalized plant, inputs ``[w, u]`` (u last ``ncon``), outputs ``[z, y]``
+        (measurements last ``nmeas``).
+    nmeas, ncon
+        Numbers of measurements and controls.
+    settings
+        Tolerances (``jw_tol``, ``rank_tol``).
+
+    Raises
+    ------
+    ValueError
+        D12 not of full column rank (e.g. a strictly proper W_u), D21 not of full row rank,
+        a pole of P on the imaginary axis (pure integrator, undamped mode), (A, B2) not
+        stabilizable or (C2, A) not detectable, or an imaginary-axis invariant zero of
+        (A, B2, C1, D12) or (A, B1, C2, D21).
+    """
+    A, B, C, D = _abcd(P)
+    n, m, p = A.shape[0], B.shape[1], C.shape[0]
+    if not (0 < ncon < m and 0 < nmeas < p):
+        raise ValueError(f"bad partition: {p}x{m} plant with nmeas={nmeas}, ncon={ncon}")
+    mw, pz = m - ncon, p - nmeas
+    B1, B2 = B[:, :mw], B[:, mw:]
+    C1, C2 = C[:pz, :], C[pz:, :]
+    D12, D21 = D[:pz, mw:], D[pz:, :mw]
+    if not np.all(np.isfinite(A)) or not np.all(np.isfinite(B)) or not np.all(np.isfinite(C)) \
+            or not np.all(np.isfinite(D)):
+        raise ValueError("generalized plant has non-finite entries")
+    tol = settings.rank_tol
+    s12 = np.linalg.svd(D12, compute_uv=False)
+    if D12.shape[0] < ncon or s12.min() <= tol * max(1.0, np.abs(D).max()):
+        raise ValueError("(A2) D12 is not of full column rank (is W_u strictly proper?): "
+                         "SB10AD would fail or hang")
+    s21 = np.linalg.svd(D21, compute_uv=False)
+    if D21.shape[1] < nmeas or s21.min() <= tol * max(1.0, np.abs(D).max()):
+        raise ValueError("(A2) D21 is not of full row rank: SB10AD would fail")
+    lam = np.linalg.eigvals(A) if n else np.array([])
+    axis = _on_axis(lam, settings.jw_tol)
+    if axis.size:
+        raise ValueError(f"generalized plant has a pole on the imaginary axis at {axis[0]:.4g} "
+                         "(pure integrator or undamped mode): shift it by a small epsilon")
+    for lv in lam[lam.real >= 0]:
+        nrm = max(1.0, np.abs(A).max())
+        if np.linalg.svd(np.hstack([A - lv * np.eye(n), B2]), compute_uv=False)[-1] \
+                <= tol * nrm:
+            raise ValueError(f"(A1) (A, B2) is not stabilizable (mode {lv:.4g})")
+        if np.linalg.svd(np.vstack([A - lv * np.eye(n), C2]), compute_uv=False)[-1] \
+                <= tol * nrm:
+            raise ValueError(f"(A1) (C2, A) is not detectable (mode {lv:.4g})")
+    if n:
+        z12 = control.ss(A, B2, C1, D12).zeros()
+        z21 = control.ss(A, B1, C2, D21).zeros()
+        for name, z in (("(A3) (A, B2, C1, D12)", z12), ("(A4) (A, B1, C2, D21)", z21)):
+            za = _on_axis(np.asarray(z[np.isfinite(z)]), settings.jw_tol)
+            if za.size:
+                raise ValueError(f"{name} has an invariant zero on the imaginary axis at "
+                                 f"{za[0]:.4g}")
+
+
+def _sb10ad_child(conn, args, kwargs):
+    try:
+        conn.send(("ok", slycot.sb10ad(*args, **kwargs)))
+    except Exception as exc:  # noqa: BLE001 - reported to the parent
+        conn.send(("err", f"{type(exc).__name__}: {exc}"))
+    finally:
+        conn.close()
+
+
+def _hinfsyn_child(conn, P, nmeas, ncon):
+    try:
+        K, CL, gam, rcond = control.hinfsyn(P, nmeas, ncon)
+        conn.send(("ok", (float(gam),)))
+    except Exception as exc:  # noqa: BLE001
+        conn.send(("err", f"{type(exc).__name__}: {exc}"))
+    finally:
+        conn.close()
+
+
+def _run_bounded(target, args, timeout_s: float, what: str):
+    """Run ``target(conn, *args)`` in a forked child; return its payload or raise."""
+    ctx = mp.get_context("fork")
+    recv, send = ctx.Pipe(duplex=False)
+    proc = ctx.Process(target=target, args=(send, *args), daemon=True)
+    proc.start()
+    send.close()
+    try:
+        if not recv.poll(timeout_s):
+            raise TimeoutError(f"{what} did not finish within {timeout_s:.1f} s")
+        status, payload = recv.recv()
+    except EOFError as exc:
+        raise RuntimeError(f"{what} crashed (exit code {proc.exitcode})") from exc
+    finally:
+        if proc.is_alive():
+            proc.terminate()
+        proc.join(1.0)
+        recv.close()
+    if status != "ok":
+        raise RuntimeError(f"{what} failed: {payload}")
+    return payload
+
+
+def hinf_norm(sys: control.StateSpace) -> float:
+    """H-infinity norm (-) of a stable system (SLICOT AB13DD via :func:`control.norm`)."""
+    return float(control.norm(sys, p="inf"))
+
+
+def hinfsyn_bounded(P: control.StateSpace, nmeas: int, ncon: int,
+                    settings: HinfSettings = HINF_SETTINGS) -> HinfResult:
+    """gamma_opt by :func:`control.hinfsyn`, then the controller at ``backoff * gamma_opt``.
+
+    Parameters
+    ----------
+    P
+        Generalized plant (inputs ``[w, u]``, outputs ``[z, y_meas]``).
+    nmeas, ncon
+        Numbers of measurements and controls.
+    settings
+        See :class:`HinfSettings`.
+
+    Returns
+    -------
+    HinfResult
+
+    Raises
+    ------
+    ValueError
+        An SB10AD assumption fails (:func:`check_hinf_assumptions`).
+    TimeoutError
+        SB10AD ran longer than ``settings.timeout_s``.
+    RuntimeError
+        SB10AD reported an error, or the closed loop is not stable.
+    """
+    check_hinf_assumptions(P, nmeas, ncon, settings)
+    (gamma_opt,) = _run_bounded(_hinfsyn_child, (P, nmeas, ncon), settings.timeout_s,
+                                "control.hinfsyn (SB10AD, gamma iteration)")
+    gamma_solve = settings.backoff * gamma_opt
+    A, B, C, D = _abcd(P)
+    n, m, p = A.shape[0], B.shape[1], C.shape[0]
+    out = _run_bounded(_sb10ad_child,
+                       ((n, m, p, ncon, nmeas, gamma_solve, A, B, C, D),
+                        {"job": 4, "gtol": settings.gtol}),
+                       settings.timeout_s, f"SB10AD at gamma = {gamma_solve:.4g}")
+    Ak, Bk, Ck, Dk = out[1:5]
+    K = control.ss(Ak, Bk, Ck, Dk)
+    CL = control.lft(P, K)
+    cl_poles = CL.poles()
+    if cl_poles.size and np.max(cl_poles.real) >= 0:
+        raise RuntimeError(f"closed loop unstable (pole {cl_poles[np.argmax(cl_poles.real)]:.4g})")
+    kp = K.poles()
+    return HinfResult(K=K, closed_loop=CL, gamma_opt=float(gamma_opt),
+                      gamma_solve=float(gamma_solve), gamma_achieved=hinf_norm(CL),
+                      rcond=tuple(float(x) for x in np.ravel(out[9])),
+                      max_pole=float(np.max(np.abs(kp))) if kp.size else 0.0)
+
+
+def split_controller(K: control.StateSpace) -> tuple[control.StateSpace, control.StateSpace]:
+    """Columns of a 1x2 controller ``K = [K_r, K_y]`` (inputs r, y) as SISO systems."""
+    if K.ninputs != 2 or K.noutputs != 1:
+        raise ValueError(f"K must be 1x2 (inputs r, y), got {K.noutputs}x{K.ninputs}")
+    A, B, C, D = _abcd(K)
+    return control.ss(A, B[:, :1], C, D[:, :1]), control.ss(A, B[:, 1:], C, D[:, 1:])
+
+
+def reduce_controller(K: control.StateSpace, order: int) -> control.StateSpace:
+    """Balanced truncation (unstable part kept, SLICOT AB09MD via :func:`control.balred`).
+
+    Parameters
+    ----------
+    K
+        Controller.
+    order
+        Number of states kept (>= number of unstable poles of K).
+    """
+    if order < 1 or order > K.nstates:
+        raise ValueError(f"order must be in 1..{K.nstates}, got {order}")
+    if order == K.nstates:
+        return K
+    return control.balred(K, order, method="truncate")
+
+
+def design_2dof(G: control.LTI, weights: WeightSet, settings: HinfSettings = HINF_SETTINGS,
+                order: int | None = None, name: str = "") -> TwoDofDesign:
+    """2-DOF H-infinity controller of section 4.3.2 for the plant G and the given weights.
+
+    Parameters
+    ----------
+    G
+        SISO nominal plant (input TVC command, output measured pitch), e.g. eq. 4.7.
+    weights
+        Weight set (eq. 4.29-4.33), optionally with ``W_T`` (eq. 4.31).
+    settings
+        Numerical settings (:class:`HinfSettings`).
+    order
+        If given, the controller is reduced to this order by balanced truncation.
+    name
+        Label of the design.
+
+    Returns
+    -------
+    TwoDofDesign
+        ``u = K_r r + K_y y``; ``synthesis.gamma_achieved`` is for the full-order controller.
+    """
+    P = generalized_plant(G, weights)
+    res = hinfsyn_bounded(P, nmeas=2, ncon=1, settings=settings)
+    K = res.K if order is None else reduce_controller(res.K, order)
+    K_r, K_y = split_controller(K)
+    return TwoDofDesign(K=K, K_r=K_r, K_y=K_y, order=K.nstates, synthesis=res,
+                        weights=weights, name=name or weights.name)
+
+
+def closed_loop_2dof(G: control.LTI, K: control.StateSpace) -> control.StateSpace:
+    """Closed loop of ``y = G u + d``, ``u = K [r; y]``; inputs ``[r, d]``, outputs ``[y, u]``.
+
+    Parameters
+    ----------
+    G
+        SISO plant.
+    K
+        1x2 controller (inputs r, y).
+    """
+    Ag, Bg, Cg, Dg = _abcd(G)
+    Ak, Bk, Ck, Dk = _abcd(K)
+    if Bk.shape[1] != 2 or Ck.shape[0] != 1:
+        raise ValueError("K must be 1x2 (inputs r, y)")
+    dkr, dky = Dk[0, 0], Dk[0, 1]
+    dg = Dg[0, 0]
+    den = 1.0 - dg * dky
+    if abs(den) < 1e-12:
+        raise ValueError("algebraic loop 1 - D_G D_Ky = 0")
+    # u = Ck xk + dkr r + dky (Cg xg + dg u + d)  ->  u = (Ck xk + dkr r + dky Cg xg + dky d)/den
+    ng, nk = Ag.shape[0], Ak.shape[0]
+    Cu = np.hstack([dky * Cg, Ck]) / den
+    Du = np.array([[dkr, dky]]) / den
+    Cy = np.hstack([Cg, np.zeros((1, nk))]) + dg * Cu
+    Dy = np.array([[0.0, 1.0]]) + dg * Du
+    A = np.block([[Ag, np.zeros((ng, nk))], [Bk[:, 1:2] @ Cg, Ak]])
+    B = np.zeros((ng + nk, 2))
+    B[ng:, 0:1] += Bk[:, 0:1]
+    B[ng:, 1:2] += Bk[:, 1:2]
+    # add the u-dependent terms
+    A[:ng, :] += Bg @ Cu
+    B[:ng, :] += Bg @ Du
+    A[ng:, :] += Bk[:, 1:2] * dg @ Cu
+    B[ng:, :] += Bk[:, 1:2] * dg @ Du
+    return control.ss(A, B, np.vstack([Cy, Cu]), np.vstack([Dy, Du]),
+                      inputs=["r", "d"], outputs=["y", "u"])
+
+
+def tzw_formula(G: control.LTI, K_r: control.LTI, K_y: control.LTI, weights: WeightSet,
+                omega: np.ndarray) -> np.ndarray:
+    """Frequency response of T_zw by the closed-form expressions of eq. 4.28 / 4.31.
+
+    Parameters
+    ----------
+    G, K_r, K_y
+        Plant and controller parts (SISO).
+    weights
+        Weight set.
+    omega
+        Frequencies (rad/s).
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex array of shape ``(nz, 2, len(omega))``.
+    """
+    s = 1j * np.asarray(omega, float)
+    g, kr, ky = (np.ravel(sys(s)) for sys in (G, K_r, K_y))
+    wp, wu, m = (np.ravel(sys(s)) for sys in (weights.W_p, weights.W_u, weights.M))
+    S = 1.0 / (1.0 - g * ky)
+    rows = [[wp * (S * g * kr - m), wp * S], [wu * S * kr, wu * ky * S]]
+    if weights.W_T is not None:
+        wt = np.ravel(weights.W_T(s))
+        rows.append([wt * S * g * kr, wt * S])
+    return np.array(rows)

@@ -1,0 +1,349 @@
+"""Stability margins of open-loop-unstable SISO loops (section 4.1.3, Table 4.2).
+
+Convention
+----------
+``L`` is the loop gain of a *negative* feedback loop: the closed loop is stable iff
+all roots of ``1 + L`` are in the open left half plane.  For the Chapter-4 2-DOF
+controllers in the positive convention ``u = K_r r + K_y y`` this is
+``L = -G K_y`` (:func:`loop_gain`).
+
+Why not :func:`control.stability_margins`
+-----------------------------------------
+For an open-loop-unstable plant the closed loop is stable only for loop gains in a
+window ``k in (k_lo, k_hi)``.  ``control.stability_margins(returnall=True)``
+lists every real-axis crossing but does not say which gain interval is stable,
+and its default returns the crossing with the smallest ``|gm|``.  Here every gain
+interval between consecutive critical gains is classified by the closed-loop
+eigenvalues of ``1 + k L``, so
+
+* GRM (gain reduction margin) ``= 20 log10 k_lo`` [dB, negative],
+* GM (gain margin) ``= 20 log10 k_hi`` [dB, positive],
+* PM (phase margin) = smallest ``|180 deg + arg L|`` over all unit-circle crossings.
+
+Crossings come from a dense Nyquist evaluation (log grid plus points packed around
+every lightly damped pole of ``L``), refined with Brent's method.
+
+If the closed loop at ``k = 1`` is unstable, the margins refer to the stable gain
+window nearest to ``k = 1`` (then GM < 0 dB or GRM > 0 dB, as in the worst-case
+rows of Table 4.2), and ``stable`` is False.
+
+Public API
+----------
+:class:`LoopMargins`, :func:`loop_margins`, :func:`loop_gain`, :func:`ss_freqresp`,
+:func:`cross_check`, :func:`disk_margin`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import control
+import numpy as np
+from scipy.optimize import brentq
+
+from .uncertainty import feedback_matrices
+
+__all__ = ["LoopMargins", "loop_margins", "loop_gain", "ss_freqresp", "cross_check",
+           "disk_margin", "nyquist_grid"]
+
+
+@dataclass(frozen=True)
+class LoopMargins:
+    """Margins of one loop.
+
+    Attributes
+    ----------
+    stable : bool
+        Closed loop ``1/(1 + L)`` stable at unit gain.
+    grm_db, grm_freq : float
+        Gain reduction margin [dB] (``-inf`` if any gain reduction keeps it stable)
+        and the frequency of the corresponding real-axis crossing [rad/s].
+    gm_db, gm_freq : float
+        Gain margin [dB] (``+inf`` if no upper limit) and its crossing frequency [rad/s].
+    pm_deg, pm_freq : float
+        Smallest phase margin over all gain crossovers [deg] (``inf`` if ``|L| != 1``
+        everywhere) and its crossover frequency [rad/s].
+    critical_gains : tuple of float
+        Sorted gains ``k > 0`` at which a closed-loop pole crosses the imaginary axis.
+    interval_stable : tuple of bool
+        Stability of the ``len(critical_gains) + 1`` gain intervals.
+    crossover_freqs : tuple of float
+        All gain-crossover frequencies [rad/s].
+    """
+
+    stable: bool
+    grm_db: float
+    grm_freq: float
+    gm_db: float
+    gm_freq: float
+    pm_deg: float
+    pm_freq: float
+    critical_gains: tuple[float, ...]
+    critical_freqs: tuple[float, ...]
+    interval_stable: tuple[bool, ...]
+    crossover_freqs: tuple[float, ...]
+    crossover_pm_deg: tuple[float, ...]
+
+
+def ss_freqresp(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray,
+                omega: np.ndarray) -> np.ndarray:
+    """Frequency response ``C (j w I - A)^-1 B + D`` for many frequencies.
+
+    Uses the modal form when the eigenvector matrix is well conditioned, otherwise
+    batched linear solves.
+
+    Returns
+    -------
+    ndarray
+        Shape ``(len(omega), p, m)`` complex.
+    """
+    A, B, C, D = (np.atleast_2d(np.asarray(M, dtype=float)) for M in (A, B, C, D))
+    w = np.asarray(omega, dtype=float).ravel()
+    n = A.shape[0]
+    if n == 0:
+        return np.broadcast_to(D.astype(complex), (w.size,) + D.shape).copy()
+    lam, V = np.linalg.eig(A)
+    if np.linalg.cond(V) < 1e8:
+        CV = C @ V
+        VB = np.linalg.solve(V, B)
+        inv = 1.0 / (1j * w[:, None] - lam[None, :])  # (nw, n)
+        return np.einsum("pn,wn,nm->wpm", CV, inv, VB) + D[None]
+    s = 1j * w[:, None, None]
+    X = np.linalg.solve(s * np.eye(n)[None] - A[None], np.broadcast_to(B, (w.size,) + B.shape))
+    return C[None] @ X + D[None]
+
+
+def loop_gain(plant: control.StateSpace, controller: control.StateSpace) -> control.StateSpace:
+    """Loop gain ``L = -G K_y`` of a 2-DOF controller in the positive convention.
+
+    Parameters
+    ----------
+    plant
+        SISO plant ``G`` (input ``delta_c``, output ``theta_m``).
+    controller
+        Inputs ``[r, y]`` or ``[y]``, output ``u``; ``u = K_r r + K_y y``.
+    """
+    Ak, Bk, Ck, Dk = feedback_matrices(controller)
+    Ky = control.ss(Ak, Bk, Ck, [[Dk]])
+    return -(control.ss(plant) * Ky)
+
+
+def nyquist_grid(A: np.ndarray, w_min: float = 1e-3, w_max: float = 1e4, n: int = 4000,
+                 n_pole: int = 61) -> np.ndarray:
+    """Frequency grid [rad/s]: log-spaced plus points packed around lightly damped poles."""
+    parts = [np.logspace(np.log10(w_min), np.log10(w_max), n)]
+    lam = np.linalg.eigvals(A) if np.size(A) else np.zeros(0)
+    for p in lam:
+        wp, sig = abs(p.imag), abs(p.real)
+        if wp > w_min and sig < 0.5 * wp:
+            width = max(sig, 1e-6 * wp)
+            parts.append(wp + width * np.linspace(-8.0, 8.0, n_pole))
+    w = np.concatenate(parts)
+    return np.unique(w[(w >= w_min) & (w <= w_max)])
+
+
+def _wrap_deg(x: np.ndarray) -> np.ndarray:
+    return (np.asarray(x) + 180.0) % 360.0 - 180.0
+
+
+def loop_margins(L: control.StateSpace, omega: np.ndarray | None = None) -> LoopMargins:
+    """GRM, GM, PM of a SISO negative-feedback loop, valid for open-loop-unstable ``L``.
+
+    Parameters
+    ----------
+    L
+        SISO loop gain (state space or anything :func:`control.ss` accepts).
+    omega
+        Optional frequency grid [rad/s]; default :func:`nyquist_grid`.
+
+    Returns
+    -------
+    LoopMargins
+
+    Raises
+    ------
+    ValueError
+        If ``L`` is not SISO or has a pole on the imaginary axis other than at 0.
+    """
+    L = control.ss(L)
+    if L.ninputs != 1 or L.noutputs != 1:
+        raise ValueError("loop_margins needs a SISO loop")
+    A, B, C, D = (np.asarray(M, dtype=float) for M in (L.A, L.B, L.C, L.D))
+    n = A.shape[0]
+    d = float(D[0, 0]) if D.size else 0.0
+    lam = np.linalg.eigvals(A) if n else np.zeros(0)
+    w = nyquist_grid(A) if omega is None else np.unique(np.asarray(omega, dtype=float))
+
+    def Lf(x: np.ndarray) -> np.ndarray:
+        return ss_freqresp(A, B, C, D, np.atleast_1d(x))[:, 0, 0]
+
+    g = Lf(w)
+    crit: list[tuple[float, float]] = []  # (k, omega)
+    # omega = 0: real root crossing at s = 0 (if L(0) finite)
+    if n == 0 or np.min(np.abs(lam)) > 1e-9:
+        g0 = float(np.real(Lf(np.array([0.0]))[0]))
+        if g0 < 0:
+            crit.append((-1.0 / g0, 0.0))
+    if d < 0:  # omega -> infinity
+        crit.append((-1.0 / d, np.inf))
+    im = g.imag
+    idx = np.nonzero(np.sign(im[:-1]) * np.sign(im[1:]) < 0)[0]
+    for i in idx:
+        wc = brentq(lambda x: float(Lf(np.array([x]))[0].imag), w[i], w[i + 1], xtol=1e-12,
+                    rtol=1e-13, maxiter=200)
+        re = float(Lf(np.array([wc]))[0].real)
+        if re < 0:
+            crit.append((-1.0 / re, wc))
+    for i in np.nonzero(im == 0)[0]:
+        if g[i].real < 0:
+            crit.append((-1.0 / g[i].real, w[i]))
+    crit.sort()
+    # merge duplicates
+    merged: list[tuple[float, float]] = []
+    for k, wc in crit:
+        if merged and abs(np.log(k / merged[-1][0])) < 1e-9:
+            continue
+        merged.append((k, wc))
+    ks = np.array([k for k, _ in merged])
+    wks = np.array([wc for _, wc in merged])
+
+    def is_stable(k: float) -> bool:
+        den = 1.0 + k * d
+        if abs(den) < 1e-14:
+            return False
+        Acl = A - (k / den) * (B @ C)
+        return bool(n == 0 or np.max(np.linalg.eigvals(Acl).real) < 0)
+
+    edges = np.concatenate([[0.0], ks, [np.inf]])
+    tests = []
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        if lo == 0.0:
+            tests.append(hi / 2.0 if np.isfinite(hi) else 1.0)
+        elif not np.isfinite(hi):
+            tests.append(2.0 * lo)
+        else:
+            tests.append(np.sqrt(lo * hi))
+    stab = [is_stable(k) for k in tests]
+    j1 = int(np.searchsorted(edges, 1.0, side="right") - 1)
+    j1 = min(max(j1, 0), len(stab) - 1)
+    stable_now = stab[j1] and is_stable(1.0)
+    # stable window nearest to k = 1 (in log gain)
+    cand = [j for j, s in enumerate(stab) if s]
+    grm = gm = np.nan
+    grm_f = gm_f = np.nan
+    if cand:
+        def dist(j: int) -> float:
+            lo, hi = edges[j], edges[j + 1]
+            if lo < 1.0 < hi:
+                return 0.0
+            return min(abs(np.log(lo)) if lo > 0 else np.inf, abs(np.log(hi)) if np.isfinite(hi) else np.inf)
+        j = j1 if stab[j1] else min(cand, key=dist)
+        lo, hi = edges[j], edges[j + 1]
+        grm = 20 * np.log10(lo) if lo > 0 else -np.inf
+        grm_f = float(wks[j - 1]) if lo > 0 else np.nan
+        gm = 20 * np.log10(hi) if np.isfinite(hi) else np.inf
+        gm_f = float(wks[j]) if np.isfinite(hi) else np.nan
+    # phase margin: all unit-circle crossings
+    lm = np.log(np.abs(g))
+    idx = np.nonzero(np.sign(lm[:-1]) * np.sign(lm[1:]) < 0)[0]
+    wcs, pms = [], []
+    for i in idx:
+        wc = brentq(lambda x: float(np.log(np.abs(Lf(np.array([x]))[0]))), w[i], w[i + 1],
+                    xtol=1e-12, rtol=1e-13, maxiter=200)
+        wcs.append(wc)
+        pms.append(float(_wrap_deg(np.degrees(np.angle(Lf(np.array([wc]))[0])) + 180.0)))
+    if pms:
+        jm = int(np.argmin(np.abs(pms)))
+        pm, pm_f = abs(pms[jm]), wcs[jm]
+    else:
+        pm, pm_f = np.inf, np.nan
+    return LoopMargins(stable=bool(stable_now), grm_db=float(grm), grm_freq=float(grm_f),
+                       gm_db=float(gm), gm_freq=float(gm_f), pm_deg=float(pm),
+                       pm_freq=float(pm_f), critical_gains=tuple(float(k) for k in ks),
+                       critical_freqs=tuple(float(x) for x in wks),
+                       interval_stable=tuple(bool(s) for s in stab),
+                       crossover_freqs=tuple(float(x) for x in wcs),
+                       crossover_pm_deg=tuple(float(x) for x in pms))
+
+
+@dataclass(frozen=True)
+class CrossCheck:
+    """Comparison of :func:`loop_margins` with ``control.stability_margins``.
+
+    Attributes
+    ----------
+    max_gain_mismatch_db : float
+        Largest distance [dB] from each of our critical gains to the nearest gain
+        listed by ``control.stability_margins(returnall=True)``.
+    max_pm_mismatch_deg : float
+        Same for the phase margins at our crossovers.
+    control_default_gm_db, control_default_pm_deg : float
+        What ``control.stability_margins`` returns without ``returnall``.
+    """
+
+    max_gain_mismatch_db: float
+    max_pm_mismatch_deg: float
+    control_default_gm_db: float
+    control_default_pm_deg: float
+
+
+def cross_check(L: control.StateSpace, m: LoopMargins | None = None) -> CrossCheck:
+    """Cross-check the crossings of :func:`loop_margins` against python-control."""
+    L = control.ss(L)
+    m = loop_margins(L) if m is None else m
+    gm_all, pm_all, *_ = control.stability_margins(L, returnall=True)
+    gm_all = np.atleast_1d(np.asarray(gm_all, dtype=float))
+    pm_all = np.atleast_1d(np.asarray(pm_all, dtype=float))
+    gmis = 0.0
+    for k, wk in zip(m.critical_gains, m.critical_freqs):
+        if 0 < wk < np.inf and gm_all.size:
+            gmis = max(gmis, float(np.min(np.abs(20 * np.log10(gm_all[gm_all > 0])
+                                                 - 20 * np.log10(k)))))
+    pmis = 0.0
+    for p in m.crossover_pm_deg:
+        if pm_all.size:
+            pmis = max(pmis, float(np.min(np.abs(np.abs(_wrap_deg(pm_all)) - abs(p)))))
+    gm0, pm0, *_ = control.stability_margins(L)
+    return CrossCheck(max_gain_mismatch_db=gmis, max_pm_mismatch_deg=pmis,
+                      control_default_gm_db=float(20 * np.log10(gm0)) if gm0 > 0 else np.nan,
+                      control_default_pm_deg=float(pm0))
+
+
+@dataclass(frozen=True)
+class DiskMargin:
+    """Symmetric disk margin (skew 0) of a loop, see :func:`control.disk_margins`.
+
+    Attributes
+    ----------
+    alpha : float
+        Disk margin [-] (minimum over frequency).
+    freq : float
+        Frequency of the minimum [rad/s].
+    gm_db : float
+        Disk-based gain margin [dB] (increase; the decrease is ``-gm_db`` in log
+        symmetric sense for skew 0, i.e. gains in ``[(1-a/2)/(1+a/2), (1+a/2)/(1-a/2)]``).
+    pm_deg : float
+        Disk-based phase margin [deg].
+    """
+
+    alpha: float
+    freq: float
+    gm_db: float
+    pm_deg: float
+
+
+def disk_margin(L: control.StateSpace, omega: np.ndarray | None = None) -> DiskMargin:
+    """Symmetric disk margin of the negative-feedback loop ``L`` (``skew = 0``).
+
+    Only meaningful if the closed loop is stable; computed as
+    ``alpha = 2 / max |S - T|`` = ``2 min |1 + L| / |1 - L|``... evaluated by
+    :func:`control.disk_margins` on the given (default :func:`nyquist_grid`) grid.
+    """
+    L = control.ss(L)
+    w = nyquist_grid(np.asarray(L.A)) if omega is None else np.asarray(omega, dtype=float)
+    dm, dgm, dpm = control.disk_margins(L, w, skew=0.0, returnall=True)
+    dm = np.asarray(dm, dtype=float).ravel()
+    j = int(np.argmin(dm))
+    dgm = np.asarray(dgm, dtype=float).ravel()
+    dpm = np.asarray(dpm, dtype=float).ravel()
+    return DiskMargin(alpha=float(dm[j]), freq=float(w[j]), gm_db=float(dgm[j]),
+                      pm_deg=float(dpm[j]))

@@ -1,0 +1,185 @@
+"""The launch scenario: Tables 3.1-3.2 of the dissertation plus every value it does not give.
+
+Every number that is not in the dissertation is defined here once, and :func:`assumptions` lists
+them with their provenance for the book (Chapter 1 summary table, Chapter 2 sensitivity study).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from functools import cached_property
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from .aerodynamics import AeroTable, default_aero_table
+from .atmosphere import G0
+from .propulsion import ThrottleBucket
+from .wind import NO_WIND, WindProfile, wind_case
+
+__all__ = ["Vehicle", "Mission", "Scenario", "default_scenario", "assumptions", "Assumption"]
+
+_S45 = float(np.sin(np.pi / 4))
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """Launch-vehicle data.
+
+    Attributes
+    ----------
+    m0 : lift-off mass [kg] (Table 3.1)
+    t_vac : vacuum thrust at full throttle [N] (Table 3.1's 3000 kN read as the vacuum rating)
+    isp : vacuum specific impulse [s] (assumed)
+    exit_area : total nozzle exit area A_e [m^2] (assumed)
+    s_ref : aerodynamic reference area [m^2] (assumed)
+    throttle : predetermined throttle schedule (assumed)
+    aero : aerodynamic tables (assumed)
+    l_cp, l_cg : centre of pressure ahead of / gimbal behind the centre of mass [m] (6-DOF only)
+    inertia : principal moments of inertia (I_xx, I_yy, I_zz) [kg m^2] at lift-off (6-DOF only)
+    """
+
+    m0: float = 200_000.0
+    t_vac: float = 3_000_000.0
+    isp: float = 300.0
+    exit_area: float = 3.0
+    s_ref: float = 9.62
+    throttle: ThrottleBucket = field(default_factory=lambda: ThrottleBucket(level=0.70, t_down=30.0, t_up=70.0, ramp=8.0))
+    aero: AeroTable = field(default_factory=default_aero_table)
+    l_cp: float = 8.0
+    l_cg: float = 12.0
+    inertia: tuple[float, float, float] = (2.0e5, 1.2e7, 1.2e7)
+
+    def __post_init__(self):
+        for name in ("m0", "t_vac", "isp", "s_ref", "l_cg"):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and v > 0):
+                raise ValueError(f"Vehicle: {name} must be positive and finite, got {v!r}")
+        if not (np.isfinite(self.exit_area) and self.exit_area >= 0):
+            raise ValueError("Vehicle: exit_area must be non-negative")
+        if self.t_vac - self.exit_area * 101_325.0 <= self.m0 * G0:
+            raise ValueError("Vehicle: sea-level thrust does not exceed the lift-off weight")
+
+
+@dataclass(frozen=True)
+class Mission:
+    """Ascent mission (Table 3.2) and the optimization constraints (eq. 3.33-3.41).
+
+    Attributes
+    ----------
+    t_vertical : end of the vertical flight = start of the transition turn t_0 [s] (assumed)
+    t_f : final time [s] (Table 3.2)
+    r_f : final position (X up, Y, Z down-range) [m] (Table 3.2)
+    v_f : final velocity [m/s] (Table 3.2)
+    qalpha_max : maximum allowed aerodynamic load [Pa rad] (Table 3.1)
+    theta0_max : bound on |theta(t_0)| and |psi(t_0)| [rad] (eq. 3.34-3.35)
+    g : gravity, constant and along -X [m/s^2] (eq. 3.18)
+    """
+
+    t_vertical: float = 10.0
+    t_f: float = 125.0
+    r_f: tuple[float, float, float] = (57_000.0, 0.0, 35_000.0)
+    v_f: tuple[float, float, float] = (1700.0 * _S45, 0.0, 1700.0 * _S45)
+    qalpha_max: float = 2600.0
+    theta0_max: float = float(np.deg2rad(5.0))
+    g: float = G0
+
+    def __post_init__(self):
+        vals = (self.t_vertical, self.t_f, *self.r_f, *self.v_f, self.qalpha_max, self.g)
+        if not all(np.isfinite(v) for v in vals):
+            raise ValueError("Mission: all values must be finite")
+        if not (0.0 < self.t_vertical < self.t_f):
+            raise ValueError("Mission: need 0 < t_vertical < t_f")
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """Vehicle + mission + wind.  :attr:`initial_state` is the state after the vertical flight."""
+
+    vehicle: Vehicle = field(default_factory=Vehicle)
+    mission: Mission = field(default_factory=Mission)
+    wind: WindProfile = NO_WIND
+
+    def with_wind(self, wind: WindProfile) -> "Scenario":
+        """The same scenario in another wind."""
+        return replace(self, wind=wind)
+
+    @property
+    def t0(self) -> float:
+        """Start of the transition turn [s]."""
+        return self.mission.t_vertical
+
+    @property
+    def tf(self) -> float:
+        """Final time [s]."""
+        return self.mission.t_f
+
+    @property
+    def r_f(self) -> np.ndarray:
+        return np.asarray(self.mission.r_f, float)
+
+    @property
+    def v_f(self) -> np.ndarray:
+        return np.asarray(self.mission.v_f, float)
+
+    @cached_property
+    def initial_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """Position [m] and velocity [m/s] at t_0 after vertical flight (theta = psi = 0) from rest."""
+        from .dynamics import rhs3
+
+        sol = solve_ivp(lambda t, x: rhs3(self, t, x, 0.0, 0.0), (0.0, self.t0),
+                        np.zeros(6), method="DOP853", rtol=1e-11, atol=1e-9)
+        if not sol.success:  # pragma: no cover
+            raise RuntimeError(f"vertical flight integration failed: {sol.message}")
+        x = sol.y[:, -1]
+        return x[:3].copy(), x[3:].copy()
+
+    @property
+    def r0(self) -> np.ndarray:
+        return self.initial_state[0]
+
+    @property
+    def v0(self) -> np.ndarray:
+        return self.initial_state[1]
+
+
+def default_scenario(case: int = 1) -> Scenario:
+    """The calibrated scenario of this book in wind case ``case`` (1-4, see :func:`lvlib.wind.wind_case`)."""
+    return Scenario(wind=wind_case(case))
+
+
+@dataclass(frozen=True)
+class Assumption:
+    """One value the dissertation does not give."""
+
+    name: str
+    value: str
+    unit: str
+    provenance: str
+    path: str  # attribute path in Scenario, for the sensitivity study ("" if not scalar)
+
+
+def assumptions() -> list[Assumption]:
+    """Every assumed scenario value with its provenance (one source of truth for the book)."""
+    v, m = Vehicle(), Mission()
+    tb = v.throttle
+    return [
+        Assumption("T_vac (3000 kN of Table 3.1)", f"{v.t_vac/1e3:.0f}", "kN",
+                   "Table 3.1's launch thrust read as the vacuum rating (sea level 2696 kN)", "vehicle.t_vac"),
+        Assumption("Isp (vacuum)", f"{v.isp:.0f}", "s", "typical of a kerosene/LOX first stage", "vehicle.isp"),
+        Assumption("exit area A_e", f"{v.exit_area:.2f}", "m^2", "about 9 nozzles of 0.65 m exit diameter", "vehicle.exit_area"),
+        Assumption("reference area S", f"{v.s_ref:.2f}", "m^2", "3.5 m diameter body", "vehicle.s_ref"),
+        Assumption("throttle bucket level", f"{tb.level:.2f}", "-",
+                   "calibration: removes the surplus energy of 200 t / 3000 kN (see Chapter 2)", "vehicle.throttle.level"),
+        Assumption("bucket down-ramp start", f"{tb.t_down:.0f}", "s", "before the max-Q region", "vehicle.throttle.t_down"),
+        Assumption("bucket up-ramp start", f"{tb.t_up:.0f}", "s", "after the max-Q region", "vehicle.throttle.t_up"),
+        Assumption("bucket ramp duration", f"{tb.ramp:.0f}", "s", "typical engine throttling rate", "vehicle.throttle.ramp"),
+        Assumption("C_D(M), C_N_alpha(M)", "table", "-", "generic slender launcher (NASA SP-8036 shape)", ""),
+        Assumption("vertical flight", f"{m.t_vertical:.0f}", "s", "typical tower-clear time; hardly matters (notes)", "mission.t_vertical"),
+        Assumption("gravity", f"{m.g:.5f}", "m/s^2", "constant, flat Earth, as eq. 3.18", ""),
+        Assumption("wind peak altitude", "11.0", "km", "jet-stream altitude of design wind profiles", ""),
+        Assumption("wind profile width", "4.0", "km", "Gaussian bump, standard deviation", ""),
+        Assumption("reference wind peak", "-30", "m/s", "mid-range of the dissertation's sweep 10/-10/-30/-50", ""),
+        Assumption("l_cp, l_cg", f"{v.l_cp:.0f}, {v.l_cg:.0f}", "m", "typical of a 40 m launcher (6-DOF only)", ""),
+        Assumption("I_xx, I_yy = I_zz", f"{v.inertia[0]:.1e}, {v.inertia[1]:.1e}", "kg m^2",
+                   "uniform 40 m x 3.5 m cylinder of 200 t (6-DOF only)", ""),
+    ]

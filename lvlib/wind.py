@@ -1,0 +1,92 @@
+"""Parametric wind profiles and the four wind cases of dissertation section 3.3.
+
+The reference wind profile (dissertation Fig. 3.6) is lost; :class:`WindProfile` is a horizontal
+jet: a Gaussian bump in altitude with its peak near the tropopause, the altitude of the
+strongest winds in design wind profiles.  Wind blows in the horizontal Y (cross-range) and
+Z (down-range) directions; X is vertical.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._backend import NUMPY
+
+__all__ = ["WindProfile", "NO_WIND", "wind_case", "WIND_CASES"]
+
+
+@dataclass(frozen=True)
+class WindProfile:
+    """Wind velocity ``V_wind(h) = s(h) [0, peak_y, peak_z]`` with ``s = exp(-((h-h_peak)/width)^2/2)``.
+
+    Attributes
+    ----------
+    peak_y, peak_z : float
+        Peak wind velocity components along inertial Y (cross) and Z (down-range) [m/s].
+    h_peak : float
+        Altitude of the peak [m].
+    width : float
+        Standard deviation of the bump in altitude [m], > 0.
+    """
+
+    peak_y: float = 0.0
+    peak_z: float = 0.0
+    h_peak: float = 11_000.0
+    width: float = 4_000.0
+
+    def __post_init__(self):
+        vals = (self.peak_y, self.peak_z, self.h_peak, self.width)
+        if not all(np.isfinite(v) for v in vals):
+            raise ValueError("WindProfile: parameters must be finite")
+        if self.width <= 0.0:
+            raise ValueError("WindProfile: width must be positive")
+
+    @property
+    def is_calm(self) -> bool:
+        """True when the profile is identically zero."""
+        return self.peak_y == 0.0 and self.peak_z == 0.0
+
+    def shape(self, h, xp=NUMPY):
+        """Profile shape s(h) in [0, 1] [-]."""
+        return xp.exp(-0.5 * ((h - self.h_peak) / self.width) ** 2)
+
+    def components(self, h, xp=NUMPY):
+        """Wind velocity components (X, Y, Z) [m/s] at altitude ``h`` [m], any back-end."""
+        s = self.shape(h, xp)
+        return 0.0 * s, self.peak_y * s, self.peak_z * s
+
+    def velocity(self, h) -> np.ndarray:
+        """Wind velocity in the inertial frame [m/s], shape ``h.shape + (3,)``."""
+        return np.stack(np.broadcast_arrays(*self.components(np.asarray(h, float))), axis=-1)
+
+
+NO_WIND = WindProfile()
+
+#: reference peak speed [m/s] of the in-plane and cross winds (chosen: mid-range of the
+#: dissertation's sweep 10, -10, -30, -50 m/s; negative = towards -Y / against the flight)
+REFERENCE_PEAK = -30.0
+
+WIND_CASES = {
+    1: "case 1: no wind",
+    2: "case 2: in-plane wind along Z",
+    3: "case 3: cross wind along Y",
+    4: "case 4: Y and Z wind",
+}
+
+
+def wind_case(case: int, peak: float = REFERENCE_PEAK) -> WindProfile:
+    """The dissertation's wind cases (section 3.3; the section titles' axes, see the errata).
+
+    Parameters
+    ----------
+    case : {1, 2, 3, 4}
+        1 no wind, 2 Z (in-plane) wind, 3 Y (cross) wind, 4 both.
+    peak : float
+        Peak speed of each active component [m/s].
+    """
+    if case not in WIND_CASES:
+        raise ValueError(f"wind_case: case must be 1, 2, 3 or 4, got {case!r}")
+    py = peak if case in (3, 4) else 0.0
+    pz = peak if case in (2, 4) else 0.0
+    return WindProfile(peak_y=py, peak_z=pz)
