@@ -2,7 +2,7 @@
 
 Sign convention (eq. 4.25-4.28): the controller is ``u = K_r r + K_y y`` (positive feedback),
 so ``S = 1 / (1 - G K_y)`` and the classical margins are those of the loop ``L = -G K_y``.
-This is also the convention of :func:`control.lft` and of SB10AD (``u = K y_meas``), so the
+This is also the convention of ``StateSpace.lft`` and of SB10AD (``u = K y_meas``), so the
 2-DOF controller returned by the synthesis is ``K = [K_r, K_y]`` without sign changes.
 
 Generalized plant (Fig. 4.15): exogenous inputs ``w = [r, d]`` (reference, output
@@ -18,15 +18,19 @@ Numerical regularization (all values in :class:`HinfSettings`, with provenance):
   invariant zero of (A, B2, C1, D12) / (A, B1, C2, D21) on the imaginary axis -- because some
   violations (D12 = 0, an undamped mode) make SB10AD iterate for minutes without an error.
 * SB10AD runs in a forked child process with a wall-clock bound (``timeout_s``).
-* gamma_opt is found by :func:`control.hinfsyn` (SB10AD, bisection then scan); the controller
-  used is the suboptimal one at ``backoff * gamma_opt`` (SB10AD ``job=4``), because the
-  optimal-gamma controller has a pole near 5e8 rad/s (reproduction notes).
+* gamma_opt is bisected with SB10AD (the routine behind :func:`control.hinfsyn`) in its
+  ``job=4`` admissibility mode; the controller used is the suboptimal one at
+  ``backoff * gamma_opt``, because the optimal-gamma controller has a pole near 5e8 rad/s
+  (reproduction notes).  See :func:`hinfsyn_bounded`.
+* BLAS runs single-threaded during synthesis (:func:`blas_threads`).
 """
 from __future__ import annotations
 
+import contextlib
+import ctypes
 import multiprocessing as mp
-import time
-from dataclasses import dataclass, field
+from collections.abc import Iterator
+from dataclasses import dataclass
 
 import control
 import numpy as np
@@ -48,6 +52,7 @@ __all__ = [
     "closed_loop_2dof",
     "tzw_formula",
     "hinf_norm",
+    "blas_threads",
 ]
 
 
@@ -71,6 +76,10 @@ class HinfSettings:
         the lightly damped bending modes have ``|Re|/|lambda| = zeta >= 0.007``.
     rank_tol
         Relative singular-value tolerance of the rank tests (-), SB10AD's sqrt(eps).
+    gamma_start, gamma_min, gamma_max
+        Bracketing of gamma_opt: first trial, and the range searched (-).
+    gamma_rtol
+        Relative width of the final gamma bracket (-); far below the 1 % backoff.
     """
 
     backoff: float = 1.01      # reproduction notes: gamma_opt controller pole ~5e8 rad/s
@@ -78,6 +87,10 @@ class HinfSettings:
     timeout_s: float = 20.0    # solves take 0.05-0.4 s (reproduction notes)
     jw_tol: float = 1e-9       # imaginary-axis test, well below zeta_i ~ 0.007-0.013
     rank_tol: float = 1.5e-8   # sqrt(machine eps), as SB10AD
+    gamma_start: float = 1.0   # first trial of the bracketing (a normalized design has gamma ~ 1)
+    gamma_min: float = 1e-6    # below this gamma_opt is taken as 0
+    gamma_max: float = 1e8     # above this the design is reported infeasible
+    gamma_rtol: float = 1e-4   # bisection tolerance, << backoff - 1
 
 
 HINF_SETTINGS = HinfSettings()
@@ -103,6 +116,8 @@ class HinfResult:
         SB10AD reciprocal condition estimates at the solve level.
     max_pole
         Largest modulus of a controller pole (rad/s).
+    sb10ad_calls
+        Number of SB10AD calls of the gamma iteration (-).
     """
 
     K: control.StateSpace
@@ -112,6 +127,7 @@ class HinfResult:
     gamma_achieved: float
     rcond: tuple[float, ...]
     max_pole: float
+    sb10ad_calls: int
 
 
 @dataclass(frozen=True)
@@ -141,6 +157,43 @@ class TwoDofDesign:
     synthesis: HinfResult | None = None
     weights: WeightSet | None = None
     name: str = ""
+
+
+def _openblas_libs() -> list[ctypes.CDLL]:
+    """The OpenBLAS copies loaded in this process (numpy, scipy and slycot each bundle one)."""
+    libs = []
+    try:
+        with open("/proc/self/maps") as fh:
+            paths = sorted({ln.split()[-1] for ln in fh if "openblas" in ln and "/" in ln})
+    except OSError:
+        return libs
+    for path in paths:
+        try:
+            lib = ctypes.CDLL(path)
+            fn = lib.openblas_set_num_threads_local
+        except (OSError, AttributeError):
+            continue
+        fn.argtypes, fn.restype = [ctypes.c_int], ctypes.c_int
+        libs.append(fn)
+    return libs
+
+
+@contextlib.contextmanager
+def blas_threads(n: int = 1) -> Iterator[None]:
+    """Limit the calling thread's OpenBLAS threads to ``n`` inside the block, then restore.
+
+    On this 2-core machine shared by several processes, multi-threaded OpenBLAS made a 17-state
+    SB10AD solve 30x slower (0.09 s instead of 0.003 s per gamma); small dense problems are
+    faster single-threaded.  Uses ``openblas_set_num_threads_local`` (thread-local, so no
+    process-wide state is changed); a no-op where OpenBLAS is not found.
+    """
+    setters = _openblas_libs()
+    previous = [fn(int(n)) for fn in setters]
+    try:
+        yield
+    finally:
+        for fn, p in zip(setters, previous):
+            fn(p)
 
 
 def _ss(sys: control.LTI) -> control.StateSpace:
@@ -173,7 +226,7 @@ def generalized_plant(G: control.LTI, weights: WeightSet) -> control.StateSpace:
     control.StateSpace
         Inputs ``[r, d, u]``, outputs ``[z1, z2, (z3,) r, y]``; states
         ``[x_G, x_M, x_Wp, x_Wu, (x_WT)]``.  With ``K = [K_r, K_y]`` and ``u = K [r; y]``,
-        ``control.lft(P, K)`` is T_zw of eq. 4.28 / 4.31.
+        ``P.lft(K)`` is T_zw of eq. 4.28 / 4.31.
 
     Raises
     ------
@@ -312,30 +365,79 @@ def check_hinf_assumptions(P: control.StateSpace, nmeas: int, ncon: int,
                                  f"{za[0]:.4g}")
 
 
-def _sb10ad_child(conn, args, kwargs):
+def _sb10ad(P_abcd, ncon: int, nmeas: int, gamma: float, gtol: float):
+    """One SB10AD ``job=4`` call (suboptimal controller at ``gamma``); None if inadmissible."""
+    A, B, C, D = P_abcd
     try:
-        conn.send(("ok", slycot.sb10ad(*args, **kwargs)))
+        return slycot.sb10ad(A.shape[0], B.shape[1], C.shape[0], ncon, nmeas, gamma,
+                             A, B, C, D, job=4, gtol=gtol)
+    except slycot.exceptions.SlycotArithmeticError as exc:
+        if getattr(exc, "info", None) in (6, 7, 8, 12):   # gamma too small / not admissible
+            return None
+        raise
+
+
+def _gamma_iteration(P_abcd, ncon: int, nmeas: int, settings: HinfSettings):
+    """Bracket and bisect gamma_opt with SB10AD job=4, then solve at ``backoff * gamma_opt``.
+
+    Returns ``(gamma_opt, n_calls, sb10ad output at the solve level)``.
+    """
+    calls = 0
+    g = settings.gamma_start
+    out = _sb10ad(P_abcd, ncon, nmeas, g, settings.gtol); calls += 1
+    if out is None:                           # increase until admissible
+        lo = g
+        while out is None:
+            g *= 4.0
+            if g > settings.gamma_max:
+                raise RuntimeError(f"no admissible controller for gamma <= {settings.gamma_max:g}")
+            out = _sb10ad(P_abcd, ncon, nmeas, g, settings.gtol); calls += 1
+            if out is None:
+                lo = g
+        hi = g
+    else:                                     # decrease until inadmissible
+        hi = g
+        while True:
+            g /= 4.0
+            if g < settings.gamma_min:
+                lo = 0.0
+                break
+            t = _sb10ad(P_abcd, ncon, nmeas, g, settings.gtol); calls += 1
+            if t is None:
+                lo = g
+                break
+            hi = g
+    while hi - lo > settings.gamma_rtol * hi:
+        mid = 0.5 * (lo + hi) if lo == 0.0 else np.sqrt(lo * hi)
+        t = _sb10ad(P_abcd, ncon, nmeas, mid, settings.gtol); calls += 1
+        if t is None:
+            lo = mid
+        else:
+            hi = mid
+    gamma_solve = settings.backoff * hi
+    out = _sb10ad(P_abcd, ncon, nmeas, gamma_solve, settings.gtol); calls += 1
+    if out is None:
+        raise RuntimeError(f"SB10AD rejected gamma = {gamma_solve:.6g} above the bisected "
+                           f"gamma_opt = {hi:.6g}")
+    return hi, calls, out
+
+
+def _child(conn, fn, args):
+    for setter in _openblas_libs():           # single-threaded BLAS in the child (see blas_threads)
+        setter(1)
+    try:
+        conn.send(("ok", fn(*args)))
     except Exception as exc:  # noqa: BLE001 - reported to the parent
         conn.send(("err", f"{type(exc).__name__}: {exc}"))
     finally:
         conn.close()
 
 
-def _hinfsyn_child(conn, P, nmeas, ncon):
-    try:
-        K, CL, gam, rcond = control.hinfsyn(P, nmeas, ncon)
-        conn.send(("ok", (float(gam),)))
-    except Exception as exc:  # noqa: BLE001
-        conn.send(("err", f"{type(exc).__name__}: {exc}"))
-    finally:
-        conn.close()
-
-
-def _run_bounded(target, args, timeout_s: float, what: str):
-    """Run ``target(conn, *args)`` in a forked child; return its payload or raise."""
+def _run_bounded(fn, args, timeout_s: float, what: str):
+    """Run ``fn(*args)`` in a forked child process; return its value or raise after timeout."""
     ctx = mp.get_context("fork")
     recv, send = ctx.Pipe(duplex=False)
-    proc = ctx.Process(target=target, args=(send, *args), daemon=True)
+    proc = ctx.Process(target=_child, args=(send, fn, args), daemon=True)
     proc.start()
     send.close()
     try:
@@ -361,7 +463,15 @@ def hinf_norm(sys: control.StateSpace) -> float:
 
 def hinfsyn_bounded(P: control.StateSpace, nmeas: int, ncon: int,
                     settings: HinfSettings = HINF_SETTINGS) -> HinfResult:
-    """gamma_opt by :func:`control.hinfsyn`, then the controller at ``backoff * gamma_opt``.
+    """H-infinity synthesis with SB10AD (the SLICOT routine behind :func:`control.hinfsyn`).
+
+    :func:`control.hinfsyn` starts SB10AD's own gamma iteration at gamma = 1e100 (0.7 s here)
+    and returns the controller at the optimal gamma, which has a pole near 5e8 rad/s.  Instead,
+    gamma_opt is bracketed (factors of 4 from ``gamma_start``) and bisected to the relative
+    tolerance ``gamma_rtol`` with SB10AD ``job=4`` (admissibility test, ~3 ms per call), and the
+    controller is computed at ``backoff * gamma_opt``.  The gamma_opt found agrees with
+    :func:`control.hinfsyn`'s to ``gamma_rtol`` (tested).  Everything runs in one forked child
+    process bounded by ``timeout_s``, with single-threaded BLAS.
 
     Parameters
     ----------
@@ -383,30 +493,28 @@ def hinfsyn_bounded(P: control.StateSpace, nmeas: int, ncon: int,
     TimeoutError
         SB10AD ran longer than ``settings.timeout_s``.
     RuntimeError
-        SB10AD reported an error, or the closed loop is not stable.
+        SB10AD reported an error, no admissible gamma up to ``gamma_max``, or the closed loop
+        is not stable.
     """
-    check_hinf_assumptions(P, nmeas, ncon, settings)
-    (gamma_opt,) = _run_bounded(_hinfsyn_child, (P, nmeas, ncon), settings.timeout_s,
-                                "control.hinfsyn (SB10AD, gamma iteration)")
-    gamma_solve = settings.backoff * gamma_opt
-    A, B, C, D = _abcd(P)
-    n, m, p = A.shape[0], B.shape[1], C.shape[0]
-    out = _run_bounded(_sb10ad_child,
-                       ((n, m, p, ncon, nmeas, gamma_solve, A, B, C, D),
-                        {"job": 4, "gtol": settings.gtol}),
-                       settings.timeout_s, f"SB10AD at gamma = {gamma_solve:.4g}")
-    Ak, Bk, Ck, Dk = out[1:5]
-    K = control.ss(Ak, Bk, Ck, Dk)
-    CL = control.lft(P, K)
-    cl_poles = CL.poles()
-    if cl_poles.size and np.max(cl_poles.real) >= 0:
-        raise RuntimeError(f"closed loop unstable (pole {cl_poles[np.argmax(cl_poles.real)]:.4g})")
-    kp = K.poles()
-    return HinfResult(K=K, closed_loop=CL, gamma_opt=float(gamma_opt),
-                      gamma_solve=float(gamma_solve), gamma_achieved=hinf_norm(CL),
-                      rcond=tuple(float(x) for x in np.ravel(out[9])),
-                      max_pole=float(np.max(np.abs(kp))) if kp.size else 0.0)
-
+    with blas_threads(1):
+        check_hinf_assumptions(P, nmeas, ncon, settings)
+        abcd = _abcd(P)
+        gamma_opt, calls, out = _run_bounded(_gamma_iteration, (abcd, ncon, nmeas, settings),
+                                             settings.timeout_s, "SB10AD gamma iteration")
+        Ak, Bk, Ck, Dk = out[1:5]
+        K = control.ss(Ak, Bk, Ck, Dk)
+        CL = P.lft(K, nu=ncon, ny=nmeas)
+        cl_poles = CL.poles()
+        if cl_poles.size and np.max(cl_poles.real) >= 0:
+            raise RuntimeError("closed loop unstable (pole "
+                               f"{cl_poles[np.argmax(cl_poles.real)]:.4g})")
+        kp = K.poles()
+        return HinfResult(K=K, closed_loop=CL, gamma_opt=float(gamma_opt),
+                          gamma_solve=float(settings.backoff * gamma_opt),
+                          gamma_achieved=hinf_norm(CL),
+                          rcond=tuple(float(x) for x in np.ravel(out[9])),
+                          max_pole=float(np.max(np.abs(kp))) if kp.size else 0.0,
+                          sb10ad_calls=int(calls))
 
 def split_controller(K: control.StateSpace) -> tuple[control.StateSpace, control.StateSpace]:
     """Columns of a 1x2 controller ``K = [K_r, K_y]`` (inputs r, y) as SISO systems."""
