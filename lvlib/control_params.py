@@ -132,9 +132,9 @@ SPEC = Specification()
 # Calibrated weights: found by lvlib.lqg.calibrate_* (a two-parameter search on
 # the nominal plant) so that the nominal GRM/PM equal the dissertation's quoted
 # values.  They are calibration, not data from the dissertation.
-LQG_WEIGHTS = LQGWeights(q_theta=30.0, q_rate=0.0, w_proc=1.0, w_rigid=0.0)
-LQI_PI1_WEIGHTS = LQIWeights(p1=30.0, p2=0.0, w_proc=1.0, w_rigid=0.0)
-LQI_PI2_WEIGHTS = LQIWeights(p1=30.0, p2=5.0, w_proc=1.0, w_rigid=0.0)
+LQG_WEIGHTS = LQGWeights(q_theta=2.369, q_rate=0.0, w_proc=25.97, w_rigid=0.0)
+LQI_PI1_WEIGHTS = LQIWeights(p1=15.78, p2=0.0, w_proc=133.4, w_rigid=0.0)
+LQI_PI2_WEIGHTS = LQIWeights(p1=8.205, p2=3.093, w_proc=133.4, w_rigid=0.0)
 
 #: Table 4.2 of the dissertation: (method, case, GRM dB, GM dB, PM deg).
 DISSERTATION_TABLE_4_2: tuple[tuple[str, str, float, float, float], ...] = (

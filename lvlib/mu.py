@@ -1,0 +1,488 @@
+"""Robust-stability analysis with the structured singular value (section 4.3.1, eq. 4.24).
+
+M-Delta form
+------------
+The eleven real parameters of Table 4.1 are pulled out of the plant of eq. (4.8)
+into a linear fractional transformation with a *real diagonal* ``Delta`` of size
+14: ``mu_alpha``, ``mu_c``, then per bending mode ``K_i``, ``zeta_i`` and ``omega_i``
+twice.  Mode ``i`` is written as ``thb'' = -omega (2 zeta thb' + omega thb) + K delta``
+so that ``zeta_i`` appears once and ``omega_i`` twice (the denominator is quadratic
+in ``omega_i``, so two copies are the minimum).  With
+``p = p0 (1 + r delta_p)``, ``|delta_p| <= 1`` corresponds exactly to the box of
+Table 4.1, and ``||Delta|| = max |delta_p|``.  :func:`lft_plant_matrices` closes the
+LFT and reproduces :func:`lvlib.uncertainty.batch_plant_matrices` to round-off.
+
+Bounds
+------
+* **Upper bound** (:func:`mu_upper`): the Fan-Tits-Doyle mixed-mu D-G bound of
+  SLICOT AB13MD (``slycot.ab13md``), with every one of the 14 entries a 1x1 *real*
+  block.  AB13MD cannot impose that the two ``omega_i`` copies are equal; treating
+  them as independent enlarges the perturbation set, so the bound stays a valid
+  (possibly conservative) upper bound on the true mu.  Each returned value is
+  *re-certified* from the returned scalings: ``mu_ub = sqrt(lambda_max(D^-1 (M^H D^2 M
+  + j (G M - M^H G)) D^-1))`` (or the complex-mu bound ``min_D sigma(D M D^-1)`` if
+  that is smaller), so the plotted number is a bound whatever the Fortran
+  iteration did.
+* **Lower bound** (:func:`worst_case`): a real perturbation ``delta`` with
+  ``||delta|| = k`` that puts a closed-loop pole on the imaginary axis at ``j w``
+  makes ``I - M(j w) Delta`` singular, hence ``mu(M(j w)) >= 1/k``.  It is found by a
+  search over vertices and random directions (vectorized eigenvalues), bisection on
+  the box scale along each direction, and local maximization of the closed-loop
+  spectral abscissa (analytic eigenvalue gradients) on a shrinking box.
+
+Robust stability over the whole box holds iff the nominal loop is stable and
+``mu < 1`` at all frequencies; real mu is discontinuous and its peaks at lightly
+damped modes are very narrow, so the grid is refined around every lightly damped
+closed-loop pole and around the worst-case frequency (:func:`mu_analysis`).
+
+Public API
+----------
+:class:`LFT`, :func:`plant_lft`, :func:`lft_plant_matrices`, :func:`closed_loop_lft`,
+:func:`mu_upper`, :func:`complex_mu_upper`, :class:`WorstCase`, :func:`worst_case`,
+:class:`MuResult`, :func:`mu_analysis`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import control
+import numpy as np
+import scipy.linalg
+import slycot
+from scipy.optimize import minimize
+
+from . import control_params as cp
+from .flexplant import PlantParams, plant_matrices
+from .margins import ss_freqresp
+from .uncertainty import (NPARAM, PARAM_NAMES, batch_plant_matrices, check_delta,
+                          closed_loop_matrices, feedback_matrices, nominal_vector,
+                          relative_ranges, sample_uniform, sample_vertices)
+
+__all__ = ["LFT", "plant_lft", "lft_plant_matrices", "closed_loop_lft", "mu_upper",
+           "complex_mu_upper", "WorstCase", "worst_case", "MuResult", "mu_analysis"]
+
+
+@dataclass(frozen=True)
+class LFT:
+    """Uncertain plant ``x' = A x + Bw w + Bu u``, ``z = Cz x + Dzw w``, ``y = C x``, ``w = Delta z``.
+
+    Attributes
+    ----------
+    A, Bw, Bu, Cz, Dzw, C : ndarray
+        Nominal plant (10 states) and uncertainty channels (14).
+    block_param : tuple of int
+        For each of the 14 diagonal entries of ``Delta``, the index of the normalized
+        parameter (into :data:`lvlib.uncertainty.PARAM_NAMES`) it carries.
+    names : tuple of str
+        Names of the 14 entries.
+    """
+
+    A: np.ndarray
+    Bw: np.ndarray
+    Bu: np.ndarray
+    Cz: np.ndarray
+    Dzw: np.ndarray
+    C: np.ndarray
+    block_param: tuple[int, ...]
+    names: tuple[str, ...]
+
+    @property
+    def nblock(self) -> int:
+        """Number of scalar entries of ``Delta``."""
+        return len(self.block_param)
+
+
+def plant_lft(nominal: PlantParams = PlantParams(),
+              ranges: cp.UncertaintyRanges = cp.UNCERTAINTY) -> LFT:
+    """Pull the Table 4.1 parameters out of the plant of eq. (4.8) (with actuator)."""
+    A, Bu, C, _ = plant_matrices(nominal, actuator=True)
+    n = A.shape[0]
+    r = relative_ranges(ranges)
+    ida = n - 1  # actuator deflection state
+    rows_w: list[tuple[int, float]] = []  # (state row, coefficient) per w
+    cz: list[np.ndarray] = []
+    dzw_entries: list[tuple[int, int, float]] = []  # (z index, w index, value)
+    bp: list[int] = []
+    names: list[str] = []
+
+    def e(j: int) -> np.ndarray:
+        v = np.zeros(n)
+        v[j] = 1.0
+        return v
+
+    # mu_alpha: theta'' += r mu_a0 d theta ; mu_c: theta'' += r mu_c0 d delta
+    rows_w.append((0, r[0] * nominal.mu_alpha)); cz.append(e(1)); bp.append(0)
+    names.append("mu_alpha")
+    rows_w.append((0, r[1] * nominal.mu_c)); cz.append(e(ida)); bp.append(1)
+    names.append("mu_c")
+    for i in range(3):
+        j = 2 + 2 * i
+        w0, z0, k0 = nominal.omega[i], nominal.zeta[i], nominal.K[i]
+        # K_i: thb'' += r K0 d delta
+        rows_w.append((j, r[2 + i] * k0)); cz.append(e(ida)); bp.append(2 + i)
+        names.append(f"K{i + 1}")
+        # q = 2 zeta thb' + omega thb, thb'' = -omega q
+        iz = len(bp)  # zeta: w = d_zeta * thb'  -> q += 2 z0 r_z w
+        rows_w.append((j, -w0 * 2 * z0 * r[8 + i])); cz.append(e(j)); bp.append(8 + i)
+        names.append(f"zeta{i + 1}")
+        ia = len(bp)  # omega copy a: w = d_w * thb -> q += w0 r_w w
+        rows_w.append((j, -w0 * w0 * r[5 + i])); cz.append(e(j + 1)); bp.append(5 + i)
+        names.append(f"omega{i + 1}a")
+        ib = len(bp)  # omega copy b: z = q, w = d_w q -> thb'' += -w0 r_w w
+        q = 2 * z0 * e(j) + w0 * e(j + 1)
+        rows_w.append((j, -w0 * r[5 + i])); cz.append(q); bp.append(5 + i)
+        names.append(f"omega{i + 1}b")
+        dzw_entries.append((ib, iz, 2 * z0 * r[8 + i]))
+        dzw_entries.append((ib, ia, w0 * r[5 + i]))
+    nw = len(bp)
+    Bw = np.zeros((n, nw))
+    for k, (row, coef) in enumerate(rows_w):
+        Bw[row, k] = coef
+    Cz = np.array(cz)
+    Dzw = np.zeros((nw, nw))
+    for zi, wi, v in dzw_entries:
+        Dzw[zi, wi] = v
+    # The zeta and omega-a channels also enter q, which multiplies -omega0 in row j:
+    # thb'' = -w0 q - w0 r_w w_b with q containing 2 z0 r_z w_z + w0 r_w w_a; the
+    # coefficients -w0 * (...) of w_z and w_a were put into Bw above.
+    return LFT(A, Bw, Bu, Cz, Dzw, C, tuple(bp), tuple(names))
+
+
+def _delta_diag(lft: LFT, delta: np.ndarray) -> np.ndarray:
+    return np.asarray(delta, float)[..., list(lft.block_param)]
+
+
+def lft_plant_matrices(lft: LFT, delta: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Close ``w = Delta z`` for samples ``delta`` (N, 11): ``A + Bw Delta (I - Dzw Delta)^-1 Cz``.
+
+    Returns
+    -------
+    A (N, 10, 10), B (N, 10, 1), C (1, 10)
+    """
+    d = np.atleast_2d(np.asarray(delta, float))
+    if d.shape[1] != NPARAM:
+        raise ValueError("delta must have shape (N, 11)")
+    dd = _delta_diag(lft, d)  # (N, 14)
+    N, m = dd.shape
+    Dl = np.zeros((N, m, m))
+    Dl[:, np.arange(m), np.arange(m)] = dd
+    X = np.linalg.solve(np.eye(m)[None] - lft.Dzw[None] @ Dl, np.broadcast_to(lft.Cz, (N,) + lft.Cz.shape))
+    A = lft.A[None] + lft.Bw[None] @ Dl @ X
+    B = np.broadcast_to(lft.Bu, (N,) + lft.Bu.shape).copy()
+    return A, B, lft.C
+
+
+def closed_loop_lft(lft: LFT, controller: control.StateSpace) -> control.StateSpace:
+    """``M(s)``: the map ``w -> z`` of the nominal closed loop (controller's ``K_y`` part).
+
+    Returns
+    -------
+    control.StateSpace
+        14 x 14, states: plant then controller.
+    """
+    Ak, Bk, Ck, Dk = feedback_matrices(controller)
+    n, nk = lft.A.shape[0], Ak.shape[0]
+    Acl = closed_loop_matrices(lft.A, lft.Bu, lft.C, controller)
+    Bm = np.vstack([lft.Bw, np.zeros((nk, lft.nblock))])
+    Cm = np.hstack([lft.Cz, np.zeros((lft.nblock, nk))])
+    return control.ss(Acl, Bm, Cm, lft.Dzw)
+
+
+def _balance(Z: np.ndarray) -> np.ndarray:
+    """Diagonal scaling ``d`` that (heuristically) reduces ``sigma_max(D Z D^-1)``."""
+    _, (sc, _) = scipy.linalg.matrix_balance(np.abs(Z) + 1e-300, permute=False, separate=True)
+    return 1.0 / sc
+
+
+def complex_mu_upper(Z: np.ndarray) -> float:
+    """Complex-mu upper bound ``min_D sigma_max(D Z D^-1)`` (diagonal D, Osborne + check).
+
+    Valid for real mu too (real perturbations are a subset of complex ones), but much
+    larger here (complex perturbations of ``zeta_i`` undamp the modes).
+    """
+    d = _balance(Z)
+    return float(np.linalg.norm((d[:, None] * Z) / d[None, :], 2))
+
+
+def _certify(Z: np.ndarray, d: np.ndarray, g: np.ndarray) -> float:
+    """Smallest beta with ``Z^H D^2 Z + j(G Z - Z^H G) - beta^2 D^2 <= 0`` for these D, G."""
+    d = np.maximum(np.asarray(d, float), 1e-300)
+    ZH = Z.conj().T
+    G = np.diag(g)
+    H = ZH @ (d[:, None] ** 2 * Z) + 1j * (G @ Z - ZH @ G)
+    H = 0.5 * (H + H.conj().T)
+    Hs = H / d[:, None] / d[None, :]
+    lam = float(np.max(np.linalg.eigvalsh(Hs)))
+    return float(np.sqrt(max(lam, 0.0)))
+
+
+def mu_upper(M: control.StateSpace, omega: np.ndarray, warm: bool = True) -> np.ndarray:
+    """Mixed real-mu upper bound (AB13MD, 1x1 real blocks, certified) of ``M(j w)``.
+
+    Parameters
+    ----------
+    M
+        Square closed-loop ``M(s)`` from :func:`closed_loop_lft`.
+    omega
+        Frequencies [rad/s].
+    warm
+        Warm-start AB13MD from the previous frequency.
+
+    Returns
+    -------
+    ndarray
+        Upper bound per frequency [-].
+    """
+    w = np.asarray(omega, float).ravel()
+    Mw = ss_freqresp(M.A, M.B, M.C, M.D, w)
+    m = Mw.shape[1]
+    nblock = np.ones(m, dtype=np.int64)
+    itype = np.ones(m, dtype=np.int64)
+    out = np.empty(w.size)
+    x = None
+    for k in range(w.size):
+        Z = Mw[k]
+        cub = complex_mu_upper(Z)
+        try:
+            if warm and x is not None:
+                _, d, g, x = slycot.ab13md(Z, nblock, itype, x)
+            else:
+                _, d, g, x = slycot.ab13md(Z, nblock, itype)
+            ub = _certify(Z, d, g)
+        except Exception:  # noqa: BLE001 - any Fortran failure: fall back to complex bound
+            ub, x = np.inf, None
+        out[k] = min(ub, cub)
+    return out
+
+
+@dataclass(frozen=True)
+class WorstCase:
+    """A destabilizing real perturbation on the stability boundary.
+
+    Attributes
+    ----------
+    delta : ndarray (11,)
+        Normalized parameters; ``max |delta| = scale``.
+    scale : float
+        Box scale at which the closed loop first loses stability along ``delta``.
+    freq : float
+        Frequency of the imaginary-axis closed-loop pole [rad/s].
+    mu_lower : float
+        ``1 / scale``: a lower bound on ``mu(M(j freq))``.
+    """
+
+    delta: np.ndarray
+    scale: float
+    freq: float
+    mu_lower: float
+
+
+def _cl_eigs(nominal, controller, deltas, ranges):
+    A, B, C = batch_plant_matrices(nominal, deltas, ranges, allow_outside=True)
+    return np.linalg.eigvals(closed_loop_matrices(A, B, C, controller))
+
+
+def _bisect_scale(nominal, controller, dirs, ranges, smax=4.0, iters=30):
+    """Per direction (rows, ``max|dir| = 1``): smallest s in (0, smax] with an unstable loop."""
+    dirs = np.atleast_2d(dirs)
+    hi = np.full(dirs.shape[0], smax)
+    lo = np.zeros(dirs.shape[0])
+    # keep only directions unstable at smax (physical bound: keep 1 + r s > 0)
+    sa = _cl_eigs(nominal, controller, dirs * smax, ranges).real.max(1)
+    ok = sa > 0
+    for _ in range(iters):
+        mid = 0.5 * (lo + hi)
+        sa = _cl_eigs(nominal, controller, dirs * mid[:, None], ranges).real.max(1)
+        uns = sa > 0
+        hi = np.where(uns, mid, hi)
+        lo = np.where(uns, lo, mid)
+    return np.where(ok, hi, np.inf)
+
+
+def _abscissa_and_grad(nominal, controller, delta, ranges):
+    """Closed-loop spectral abscissa and its gradient w.r.t. the 11 normalized parameters."""
+    A, B, C = batch_plant_matrices(nominal, delta[None], ranges, allow_outside=True)
+    Acl = closed_loop_matrices(A[0], B[0], C, controller)
+    lam, VL, VR = scipy.linalg.eig(Acl, left=True, right=True)
+    k = int(np.argmax(lam.real))
+    v, u = VR[:, k], VL[:, k]
+    den = u.conj() @ v
+    p0 = nominal_vector(nominal)
+    r = relative_ranges(ranges)
+    p = p0 * (1 + r * delta)
+    n = A.shape[1]
+    ida = n - 1
+    grad = np.zeros(NPARAM)
+
+    def dlam(i, j, val):
+        return (u.conj()[i] * val * v[j]) / den
+
+    grad[0] = dlam(0, 1, r[0] * p0[0]).real
+    grad[1] = dlam(0, ida, r[1] * p0[1]).real
+    for i in range(3):
+        j = 2 + 2 * i
+        w, z = p[5 + i], p[8 + i]
+        grad[2 + i] = dlam(j, ida, r[2 + i] * p0[2 + i]).real
+        dw = r[5 + i] * p0[5 + i]
+        grad[5 + i] = (dlam(j, j, -2 * z * dw) + dlam(j, j + 1, -2 * w * dw)).real
+        dz = r[8 + i] * p0[8 + i]
+        grad[8 + i] = dlam(j, j, -2 * w * dz).real
+    return float(lam[k].real), grad, float(abs(lam[k].imag))
+
+
+def worst_case(nominal: PlantParams, controller: control.StateSpace, seed: int = 0,
+               n_random: int = 512, n_local: int = 4, smax: float = 4.0,
+               ranges: cp.UncertaintyRanges = cp.UNCERTAINTY) -> WorstCase:
+    """Smallest destabilizing real perturbation found by search (a mu lower bound).
+
+    Parameters
+    ----------
+    nominal, controller, ranges
+        Plant family and 2-DOF (or feedback) controller.
+    seed
+        Seed of the random directions.
+    n_random
+        Random directions (plus all 2048 vertices) screened by vectorized bisection.
+    n_local
+        Best candidates refined by local optimization.
+    smax
+        Largest box scale searched (1 = Table 4.1 box); scales must keep the
+        parameters physical (``smax * max r < 1``).
+
+    Returns
+    -------
+    WorstCase
+        ``scale = inf`` and ``mu_lower = 0`` if nothing destabilizes up to ``smax``.
+
+    Raises
+    ------
+    ValueError
+        If the nominal closed loop is unstable or ``smax`` makes parameters unphysical.
+    """
+    r = relative_ranges(ranges)
+    if smax * r.max() >= 1.0:
+        raise ValueError(f"smax = {smax} makes some parameter change sign (max r = {r.max()})")
+    if _cl_eigs(nominal, controller, np.zeros((1, NPARAM)), ranges).real.max() >= 0:
+        raise ValueError("nominal closed loop is unstable: mu lower bound is meaningless")
+    dirs = np.vstack([sample_vertices(), sample_uniform(n_random, seed)])
+    dirs = dirs / np.abs(dirs).max(1, keepdims=True)
+    # coarse screen: spectral abscissa at a few scales, keep best directions
+    sa = _cl_eigs(nominal, controller, dirs * min(1.0, smax), ranges).real.max(1)
+    order = np.argsort(-sa)[:64]
+    scales = _bisect_scale(nominal, controller, dirs[order], ranges, smax, iters=25)
+    best = np.argsort(scales)[:n_local]
+    cands = [(scales[i], dirs[order][i]) for i in best if np.isfinite(scales[i])]
+    if not cands:
+        return WorstCase(np.zeros(NPARAM), np.inf, np.nan, 0.0)
+    best_s, best_d = np.inf, None
+    for s0, d0 in cands:
+        s, dvec = float(s0), d0 * s0
+        for _ in range(12):
+            # maximize the spectral abscissa over the box of scale s*(1 - eps)
+            sc = s * (1 - 2e-3)
+
+            def f(x):
+                a, g, _ = _abscissa_and_grad(nominal, controller, x, ranges)
+                return -a, -g
+
+            x0 = np.clip(dvec * (sc / max(np.abs(dvec).max(), 1e-12)), -sc, sc)
+            res = minimize(f, x0, jac=True, method="L-BFGS-B", bounds=[(-sc, sc)] * NPARAM,
+                           options={"maxiter": 60})
+            if -res.fun <= 0:
+                break
+            dirn = res.x / np.abs(res.x).max()
+            s_new = float(_bisect_scale(nominal, controller, dirn, ranges,
+                                        np.abs(res.x).max(), iters=40)[0])
+            if not np.isfinite(s_new) or s_new >= s * (1 - 1e-4):
+                s, dvec = min(s, s_new), dirn * min(s, s_new)
+                break
+            s, dvec = s_new, dirn * s_new
+        if s < best_s:
+            best_s, best_d = s, dvec
+    lam = _cl_eigs(nominal, controller, best_d[None] * (1 + 1e-9), ranges)[0]
+    freq = float(abs(lam[np.argmax(lam.real)].imag))
+    return WorstCase(best_d, float(best_s), freq, float(1.0 / best_s))
+
+
+@dataclass(frozen=True)
+class MuResult:
+    """mu-analysis of one controller.
+
+    Attributes
+    ----------
+    omega : ndarray
+        All frequencies evaluated (grid plus refinement), sorted [rad/s].
+    upper : ndarray
+        Certified upper bound at ``omega`` [-].
+    grid_peak, grid_peak_freq : float
+        Largest upper bound on the base grid alone and its frequency.
+    peak_upper, peak_freq : float
+        Largest upper bound after refinement and its frequency [rad/s].
+    lower : WorstCase
+        Lower bound from the worst-case search (a single frequency).
+    robustly_stable : bool
+        ``peak_upper < 1`` (sufficient); False says only that stability is not proven
+        unless ``lower.mu_lower >= 1`` (then it is disproved).
+    """
+
+    omega: np.ndarray
+    upper: np.ndarray
+    grid_peak: float
+    grid_peak_freq: float
+    peak_upper: float
+    peak_freq: float
+    lower: WorstCase
+    robustly_stable: bool
+
+
+def mu_analysis(nominal: PlantParams, controller: control.StateSpace, n_freq: int = 200,
+                w_min: float = 0.1, w_max: float = 300.0, seed: int = 0,
+                ranges: cp.UncertaintyRanges = cp.UNCERTAINTY,
+                lower: WorstCase | None = None) -> MuResult:
+    """Upper bound on a log grid, refined near peaks; lower bound by :func:`worst_case`.
+
+    Refinement adds points (i) around every lightly damped closed-loop pole, (ii)
+    around the worst-case frequency of the lower bound, (iii) around the top grid
+    peaks, then golden-section-like local maximization of the upper bound there.
+    """
+    lft = plant_lft(nominal, ranges)
+    M = closed_loop_lft(lft, controller)
+    w0 = np.logspace(np.log10(w_min), np.log10(w_max), n_freq)
+    u0 = mu_upper(M, w0)
+    if lower is None:
+        lower = worst_case(nominal, controller, seed=seed, ranges=ranges)
+    extra = []
+    lam = np.linalg.eigvals(np.asarray(M.A))
+    for p in lam:
+        wp, sg = abs(p.imag), abs(p.real)
+        if w_min < wp < w_max and sg < 0.2 * wp:
+            extra.append(wp + max(sg, 1e-3) * np.linspace(-6, 6, 25))
+    if np.isfinite(lower.freq):
+        extra.append(lower.freq * (1 + np.linspace(-0.02, 0.02, 41)))
+    top = np.argsort(-u0)[:3]
+    for i in top:
+        lo, hi = w0[max(i - 1, 0)], w0[min(i + 1, n_freq - 1)]
+        extra.append(np.linspace(lo, hi, 15))
+    we = np.unique(np.concatenate(extra)) if extra else np.zeros(0)
+    we = we[(we > 0)]
+    ue = mu_upper(M, we) if we.size else np.zeros(0)
+    w_all = np.concatenate([w0, we])
+    u_all = np.concatenate([u0, ue])
+    # local maximization around the best three points
+    for i in np.argsort(-u_all)[:3]:
+        wc = w_all[i]
+        h = 0.002 * wc
+        for _ in range(6):
+            ws = wc + h * np.linspace(-2, 2, 9)
+            ws = ws[ws > 0]
+            us = mu_upper(M, ws)
+            w_all = np.concatenate([w_all, ws])
+            u_all = np.concatenate([u_all, us])
+            wc = ws[np.argmax(us)]
+            h *= 0.35
+    o = np.argsort(w_all)
+    w_all, u_all = w_all[o], u_all[o]
+    k = int(np.argmax(u_all))
+    k0 = int(np.argmax(u0))
+    return MuResult(w_all, u_all, float(u0[k0]), float(w0[k0]), float(u_all[k]),
+                    float(w_all[k]), lower, bool(u_all[k] < 1.0))
