@@ -1,0 +1,222 @@
+"""One SQP solver for every trajectory method of Chapter 3 (VMC, DIP, PSM): a fair comparison.
+
+Strategy
+--------
+The dissertation solves VMC, direct input programming and the pseudospectral method "by sequential
+quadratic programming".  To compare the methods and not the solvers, all of them go through
+:class:`NLP` here:
+
+* the problem ``min f(z)  s.t.  c_ineq(z) >= 0,  c_eq(z) = 0,  lbz <= z <= ubz`` is given as CasADi
+  expressions of the decision vector ``z`` (and optionally of a parameter vector ``p`` that changes
+  between solves without recompiling: the VMC subspace, a wind case...);
+* gradient and Jacobians are exact (CasADi algorithmic differentiation), compiled ONCE into
+  ``casadi.Function`` objects (one evaluates ``f`` and ``grad f``, one ``c`` and ``dc/dz``);
+* the solver is SciPy's SLSQP (Kraft's SQP: BFGS-updated Hessian of the Lagrangian, least-squares
+  QP subproblems, L1 merit line search) with FIXED tolerances (:class:`SQPOptions`): the same for every
+  method; scale ``f`` to O(1) and ``z`` to O(1) yourself;
+* the result (:class:`SQPResult`) carries the status, iterations, function and Jacobian evaluations,
+  the largest constraint violation and the wall time.  ``success`` means SLSQP reported convergence
+  AND the violation is below ``SQPOptions.feas_tol``.
+
+Example
+-------
+>>> import casadi as ca
+>>> z = ca.SX.sym("z", 2)
+>>> nlp = NLP(z, (z[0] - 1) ** 2 + (z[1] - 2) ** 2, c_ineq=1 - z[0] - z[1])
+>>> res = nlp.solve([0.0, 0.0])
+>>> bool(res.success), [round(float(v), 6) for v in res.z]
+(True, [0.0, 1.0])
+"""
+from __future__ import annotations
+
+import time
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["SQPOptions", "SQPResult", "NLP", "solve_nlp"]
+
+
+@dataclass(frozen=True)
+class SQPOptions:
+    """Fixed SLSQP settings shared by every method.
+
+    Attributes
+    ----------
+    ftol : SLSQP's accuracy goal (relative change of the objective / KKT measure)
+    maxiter : iteration limit
+    feas_tol : largest constraint violation accepted as feasible (in the problem's scaled units)
+    """
+
+    ftol: float = 1e-9
+    maxiter: int = 300
+    feas_tol: float = 1e-6
+
+
+@dataclass(frozen=True)
+class SQPResult:
+    """Outcome of :meth:`NLP.solve`.
+
+    Attributes
+    ----------
+    z : solution (last iterate if not converged), clipped to the bounds
+    f : objective at ``z``
+    success : converged and ``violation <= feas_tol``
+    status : SLSQP exit mode (0 = converged, 4 = incompatible constraints, 8 = positive directional
+        derivative in line search, 9 = iteration limit, ...)
+    message : SLSQP message
+    iterations : SQP iterations
+    n_fev : objective evaluations;  n_jev : constraint-Jacobian evaluations
+    violation : max(0, -c_ineq, |c_eq|, bound violation) at ``z``
+    wall_time : [s] (the SLSQP call only; compilation excluded)
+    c_ineq, c_eq : constraint values at ``z``
+    """
+
+    z: np.ndarray
+    f: float
+    success: bool
+    status: int
+    message: str
+    iterations: int
+    n_fev: int
+    n_jev: int
+    violation: float
+    wall_time: float
+    c_ineq: np.ndarray
+    c_eq: np.ndarray
+
+
+class NLP:
+    """A smooth NLP compiled once from CasADi expressions and solved by SLSQP (see module docstring).
+
+    Parameters
+    ----------
+    z : casadi SX/MX column vector of decision variables
+    f : scalar expression to minimize
+    c_ineq : expression(s) required ``>= 0`` (vector or list of vectors), or None
+    c_eq : expression(s) required ``= 0``, or None
+    p : parameter vector (SX/MX symbol) the expressions depend on, or None
+    name : label of the compiled functions
+    """
+
+    def __init__(self, z, f, c_ineq=None, c_eq=None, p=None, name: str = "nlp"):
+        import casadi as ca
+
+        def cat(c):
+            if c is None:
+                return ca.DM.zeros(0, 1) if isinstance(z, ca.DM) else type(z).zeros(0, 1)
+            if isinstance(c, (list, tuple)):
+                c = ca.vertcat(*c) if len(c) else type(z).zeros(0, 1)
+            return ca.vec(c)
+
+        if z.shape[1] != 1:
+            raise ValueError("NLP: z must be a column vector")
+        if f.numel() != 1:
+            raise ValueError("NLP: f must be scalar")
+        self.nz = int(z.shape[0])
+        gi, ge = cat(c_ineq), cat(c_eq)
+        self.ni, self.ne = int(gi.shape[0]), int(ge.shape[0])
+        args = [z] if p is None else [z, p]
+        self.np = 0 if p is None else int(p.shape[0])
+        self._f = ca.Function(f"{name}_f", args, [f, ca.gradient(f, z)])
+        self._gi = ca.Function(f"{name}_gi", args, [gi, ca.jacobian(gi, z)])
+        self._ge = ca.Function(f"{name}_ge", args, [ge, ca.jacobian(ge, z)])
+
+    # ------------------------------------------------------------------------------------------
+    def _args(self, z, p):
+        return (z,) if self.np == 0 else (z, p)
+
+    def evaluate(self, z, p=None):
+        """``(f, grad f, c_ineq, J_ineq, c_eq, J_eq)`` at ``z`` as NumPy arrays."""
+        z = np.asarray(z, float)
+        a = self._args(z, p)
+        f, g = self._f(*a)
+        ci, Ji = self._gi(*a)
+        ce, Je = self._ge(*a)
+        return (float(f), np.asarray(g).ravel(), np.asarray(ci).ravel(), np.asarray(Ji),
+                np.asarray(ce).ravel(), np.asarray(Je))
+
+    def violation(self, z, p=None, lbz=None, ubz=None) -> float:
+        """Largest constraint (and bound) violation at ``z``."""
+        _, _, ci, _, ce, _ = self.evaluate(z, p)
+        v = [0.0]
+        if ci.size:
+            v.append(float(np.max(-ci)))
+        if ce.size:
+            v.append(float(np.max(np.abs(ce))))
+        z = np.asarray(z, float)
+        if lbz is not None:
+            v.append(float(np.max(np.asarray(lbz, float) - z)))
+        if ubz is not None:
+            v.append(float(np.max(z - np.asarray(ubz, float))))
+        return max(v)
+
+    def solve(self, z0, lbz=None, ubz=None, p=None, options: SQPOptions = SQPOptions()) -> SQPResult:
+        """Solve from ``z0`` with bounds ``lbz``, ``ubz`` (arrays or None) and parameters ``p``."""
+        from scipy.optimize import minimize
+
+        z0 = np.asarray(z0, float).ravel()
+        if z0.shape != (self.nz,):
+            raise ValueError(f"NLP.solve: z0 has {z0.size} entries, expected {self.nz}")
+        if not np.all(np.isfinite(z0)):
+            raise ValueError("NLP.solve: z0 must be finite")
+        if self.np:
+            p = np.asarray(p, float).ravel()
+            if p.shape != (self.np,):
+                raise ValueError(f"NLP.solve: p must have {self.np} entries")
+        lb = np.full(self.nz, -np.inf) if lbz is None else np.asarray(lbz, float)
+        ub = np.full(self.nz, np.inf) if ubz is None else np.asarray(ubz, float)
+        z0 = np.clip(z0, lb, ub)
+        counts = {"f": 0, "j": 0}
+        cache: dict = {}
+
+        def fg(z):
+            k = z.tobytes()
+            if cache.get("fz") != k:
+                counts["f"] += 1
+                f, g = self._f(*self._args(z, p))
+                cache["fz"], cache["fv"] = k, (float(f), np.asarray(g).ravel())
+            return cache["fv"]
+
+        def make(fun, tag):
+            def val(z):
+                k = z.tobytes()
+                if cache.get(tag) != k:
+                    c, J = fun(*self._args(z, p))
+                    if tag == "gi":
+                        counts["j"] += 1
+                    cache[tag], cache[tag + "v"] = k, (np.asarray(c).ravel(), np.asarray(J))
+                return cache[tag + "v"]
+            return (lambda z: val(z)[0]), (lambda z: val(z)[1])
+
+        cons = []
+        if self.ni:
+            fi, ji = make(self._gi, "gi")
+            cons.append({"type": "ineq", "fun": fi, "jac": ji})
+        if self.ne:
+            fe, je = make(self._ge, "ge")
+            cons.append({"type": "eq", "fun": fe, "jac": je})
+        bounds = None if lbz is None and ubz is None else list(zip(
+            [None if not np.isfinite(v) else v for v in lb], [None if not np.isfinite(v) else v for v in ub]))
+        tic = time.perf_counter()
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            r = minimize(lambda z: fg(z)[0], z0, jac=lambda z: fg(z)[1], method="SLSQP", bounds=bounds,
+                         constraints=cons, options={"ftol": options.ftol, "maxiter": options.maxiter})
+        wall = time.perf_counter() - tic
+        z = np.clip(np.asarray(r.x, float), lb, ub)
+        if not np.all(np.isfinite(z)):
+            z = z0
+        f, _, ci, _, ce, _ = self.evaluate(z, p)
+        viol = self.violation(z, p, lbz, ubz)
+        ok = bool(r.status == 0 and np.isfinite(f) and viol <= options.feas_tol)
+        return SQPResult(z=z, f=f, success=ok, status=int(r.status), message=str(r.message),
+                         iterations=int(r.get("nit", 0)), n_fev=counts["f"], n_jev=counts["j"],
+                         violation=viol, wall_time=wall, c_ineq=ci, c_eq=ce)
+
+
+def solve_nlp(z, f, z0, c_ineq=None, c_eq=None, lbz=None, ubz=None, options: SQPOptions = SQPOptions()
+              ) -> SQPResult:
+    """One-shot convenience: compile :class:`NLP` (no parameters) and solve it from ``z0``."""
+    return NLP(z, f, c_ineq, c_eq).solve(z0, lbz, ubz, options=options)
