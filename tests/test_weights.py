@@ -1,0 +1,120 @@
+"""Weighting functions of section 4.3.3 (eq. 4.29, 4.30, 4.32, 4.33) and M(s)."""
+import control
+import numpy as np
+import pytest
+
+from lvlib.weights import (WU_READINGS, WeightParams1, WeightParams2, WeightSet, check_weight,
+                           control_weight, crossover_frequency, model_reference,
+                           performance_weight_1, performance_weight_2, weight_set_1,
+                           weight_set_2)
+
+W_LO, W_HI = 1e-7j, 1e8j
+
+
+def mag(W, s):
+    return float(np.abs(W(s)))
+
+
+@pytest.mark.parametrize("M_S, omega_b, eps_S", [(3.0, 0.8, 0.5), (2.0, 5.0, 1e-4)])
+def test_wp1_asymptotes_and_crossover(M_S, omega_b, eps_S):
+    W = performance_weight_1(M_S, omega_b, eps_S)
+    assert mag(W, W_LO) == pytest.approx(1.0 / eps_S, rel=1e-6)
+    assert mag(W, W_HI) == pytest.approx(1.0 / M_S, rel=1e-6)
+    # |jw/M + wb| = |jw + wb eps|  ->  w = wb sqrt((1 - eps^2) / (1 - 1/M^2))
+    w_c = omega_b * np.sqrt((1 - eps_S ** 2) / (1 - 1 / M_S ** 2))
+    assert crossover_frequency(W) == pytest.approx(w_c, rel=1e-9)
+    assert W.poles()[0].real == pytest.approx(-omega_b * eps_S)
+
+
+def test_wp1_is_low_pass():
+    W = performance_weight_1(3.0, 0.8, 0.5)
+    m = np.abs(W(1j * np.logspace(-3, 3, 200))).ravel()
+    assert np.all(np.diff(m) < 0)
+
+
+@pytest.mark.parametrize("reading", WU_READINGS)
+@pytest.mark.parametrize("M_u, omega_u, eps_u, k", [(10.0, 25.0, 0.01, 3), (10.0, 20.0, 0.01, 3),
+                                                    (5.0, 10.0, 0.1, 1), (10.0, 25.0, 0.01, 2)])
+def test_wu_asymptotes_and_crossover(reading, M_u, omega_u, eps_u, k):
+    W = control_weight(M_u, omega_u, eps_u, k, reading)
+    lo, hi = {"printed": (1 / eps_u, 1 / M_u), "role": (1 / M_u, 1 / eps_u),
+              "reciprocal": (eps_u, M_u)}[reading]
+    assert mag(W, W_LO) == pytest.approx(lo, rel=1e-6)
+    assert mag(W, W_HI) == pytest.approx(hi, rel=1e-6)
+    m, e = M_u ** (1 / k), eps_u ** (1 / k)
+    if reading == "role":      # |jw + wu/m| = |e jw + wu|
+        w_c = omega_u * np.sqrt((1 - m ** -2) / (1 - e ** 2))
+    else:                      # |jw/m + wu| = |jw + wu e| (printed and its reciprocal)
+        w_c = omega_u * np.sqrt((1 - e ** 2) / (1 - m ** -2))
+    assert crossover_frequency(W) == pytest.approx(w_c, rel=1e-9)
+    # order k, all poles real and stable; roll-off rate 20 k dB/decade between the corners
+    assert len(W.poles()) == k and np.all(W.poles().real < 0)
+    z = np.abs(W.zeros()[0]); p = np.abs(W.poles()[0])
+    w1, w2 = min(z, p), max(z, p)
+    if w2 / w1 > 50:
+        wa, wb = 3 * w1, w2 / 3
+        slope = (20 * np.log10(mag(W, 1j * wb) / mag(W, 1j * wa))) / np.log10(wb / wa)
+        assert abs(slope) == pytest.approx(20 * k, rel=0.15)
+
+
+def test_wu_printed_is_low_pass_and_role_readings_high_pass():
+    w = 1j * np.logspace(-2, 4, 300)
+    for reading, sign in (("printed", -1), ("role", 1), ("reciprocal", 1)):
+        m = np.abs(control_weight(10, 25, 0.01, 3, reading)(w)).ravel()
+        assert np.all(sign * np.diff(m) > 0), reading
+
+
+def test_wu_reciprocal_is_inverse_of_printed():
+    w = 1j * np.logspace(-2, 4, 50)
+    a = control_weight(10, 25, 0.01, 3, "printed")(w)
+    b = control_weight(10, 25, 0.01, 3, "reciprocal")(w)
+    np.testing.assert_allclose(a * b, 1.0, rtol=1e-10)
+
+
+def test_wp2_as_printed():
+    W = performance_weight_2()
+    assert mag(W, 0j) == pytest.approx(0.5178 / 0.01546, rel=1e-12)
+    assert mag(W, W_HI) == pytest.approx(1 / 2.884, rel=1e-6)
+    assert np.all(W.poles().real < 0)
+    # two slopes: a lag from about 0.008 rad/s and a lead from about 0.16 rad/s (eq. 4.32)
+    assert sorted(-W.poles().real) == pytest.approx([0.00771, 0.695], rel=2e-3)
+
+
+def test_model_reference():
+    M = model_reference(0.9, 2.0)
+    assert mag(M, 0j) == pytest.approx(1.0)
+    p = M.poles()
+    assert np.abs(p) == pytest.approx([2.0, 2.0])
+    assert -p[0].real / abs(p[0]) == pytest.approx(0.9)
+
+
+def test_weight_sets_use_dissertation_values():
+    p1, p2 = WeightParams1(), WeightParams2()
+    assert (p1.M_S, p1.omega_b, p1.eps_S, p1.M_u, p1.omega_u, p1.eps_u, p1.k) == \
+        (3.0, 0.8, 0.5, 10.0, 25.0, 0.01, 3)
+    assert (p2.M_u, p2.omega_u, p2.eps_u, p2.k) == (10.0, 20.0, 0.01, 3)
+    for ws in (weight_set_1(), weight_set_2(reading="printed")):
+        assert isinstance(ws, WeightSet) and ws.W_T is None
+        assert mag(ws.M, 0j) == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("call", [
+    lambda: performance_weight_1(-3, 0.8, 0.5),
+    lambda: performance_weight_1(3, 0.0, 0.5),
+    lambda: performance_weight_1(3, 0.8, 0.0),          # pure integrator
+    lambda: performance_weight_1(3, np.nan, 0.5),
+    lambda: control_weight(10, 25, 0.01, 0),
+    lambda: control_weight(10, 25, 0.01, 1.5),
+    lambda: control_weight(10, -25, 0.01, 3),
+    lambda: control_weight(10, 25, 0.01, 3, reading="inverse"),
+    lambda: performance_weight_2((1, 1), (1, -1)),        # unstable pole
+    lambda: performance_weight_2((1, 1, 1), (1, 1)),      # improper
+    lambda: model_reference(0.0, 2.0),
+    lambda: model_reference(0.9, -2.0),
+    lambda: check_weight(control.tf([1], [1, 0]), "W"),   # integrator
+    lambda: check_weight(control.tf([1], [1, 1]), "W_u", biproper=True),
+    lambda: check_weight(control.tf([[[1]], [[1]]], [[[1, 1]], [[1, 2]]]), "W"),
+])
+def test_bad_input_raises(call):
+    with pytest.raises(ValueError):
+        call()
