@@ -1,0 +1,233 @@
+"""2-DOF H-infinity synthesis (section 4.3.2) and the two-loop rewriting (eq. 4.34)."""
+import time
+
+import control
+import numpy as np
+import pytest
+
+from lvlib import lqg
+from lvlib.flexplant import PlantParams, plant, rigid_plant
+from lvlib.hinf import (HINF_SETTINGS, HinfSettings, _run_bounded, check_hinf_assumptions,
+                        closed_loop_2dof, design_2dof, generalized_plant, hinf_norm,
+                        hinfsyn_bounded, reduce_controller, split_controller, tzw_formula)
+from lvlib.twoloop import (TWO_LOOP_TARGET, design_two_loop, inner_plant,
+                           two_loop_2dof, two_loop_closed_loop)
+from lvlib.weights import (WeightSet, control_weight, model_reference, performance_weight_1,
+                           weight_set_1, weight_set_2)
+
+OMEGA = np.logspace(-3, 3.5, 300)
+
+
+@pytest.fixture(scope="module")
+def G():
+    return plant()
+
+
+@pytest.fixture(scope="module", params=[("set1", "role"), ("set2", "role"),
+                                        ("set2", "reciprocal")])
+def design(request, G):
+    which, reading = request.param
+    ws = weight_set_1(reading=reading) if which == "set1" else weight_set_2(reading=reading)
+    return design_2dof(G, ws)
+
+
+def test_generalized_plant_is_eq_4_28(G, design):
+    """lft(P, K) equals the closed-form T_zw of eq. 4.28 at every frequency."""
+    P = generalized_plant(G, design.weights)
+    assert P.ninputs == 3 and P.noutputs == 4
+    T_lft = P.lft(design.K, nu=1, ny=2)(1j * OMEGA)
+    T_eq = tzw_formula(G, design.K_r, design.K_y, design.weights, OMEGA)
+    scale = np.max(np.abs(T_eq))
+    np.testing.assert_allclose(T_lft, T_eq, atol=1e-8 * scale)
+
+
+def test_gamma_achieved_is_closed_loop_norm(design):
+    s = design.synthesis
+    assert s.gamma_achieved == pytest.approx(hinf_norm(s.closed_loop), rel=1e-9)
+    # the suboptimal controller is computed at backoff * gamma_opt ...
+    assert s.gamma_solve == pytest.approx(HINF_SETTINGS.backoff * s.gamma_opt)
+    # ... and achieves a norm between gamma_opt and the solve level
+    assert s.gamma_opt * (1 - 2 * HINF_SETTINGS.gamma_rtol) <= s.gamma_achieved
+    assert s.gamma_achieved <= s.gamma_solve * (1 + 1e-6)
+    # the backoff removes the ~5e8 rad/s pole of the optimal controller
+    assert s.max_pole < 1e3
+
+
+def test_gamma_opt_agrees_with_control_hinfsyn(G):
+    ws = weight_set_1(reading="reciprocal")
+    P = generalized_plant(G, ws)
+    _, _, gam, _ = control.hinfsyn(P, 2, 1)
+    res = hinfsyn_bounded(P, 2, 1)
+    assert res.gamma_opt == pytest.approx(gam, rel=3 * HINF_SETTINGS.gamma_rtol)
+
+
+def test_nominal_closed_loop_stable(G, design):
+    cl = closed_loop_2dof(G, design.K)
+    assert np.max(cl.poles().real) < 0
+
+
+def test_2dof_split_reproduces_closed_loop(G, design):
+    """y = S G K_r r + S d and u = S K_r r + K_y S d (eq. 4.25-4.26) from the columns of K."""
+    K_r, K_y = split_controller(design.K)
+    s = 1j * OMEGA
+    g, kr, ky = (np.ravel(x(s)) for x in (G, K_r, K_y))
+    S = 1 / (1 - g * ky)
+    H = closed_loop_2dof(G, design.K)(s)          # outputs [y, u], inputs [r, d]
+    np.testing.assert_allclose(H[0, 0], S * g * kr, rtol=1e-7, atol=1e-12)
+    np.testing.assert_allclose(H[0, 1], S, rtol=1e-7, atol=1e-12)
+    np.testing.assert_allclose(H[1, 0], S * kr, rtol=1e-7, atol=1e-12)
+    np.testing.assert_allclose(H[1, 1], ky * S, rtol=1e-7, atol=1e-12)
+    # the same transfer functions through control.feedback (independent construction)
+    Tyr = control.feedback(G, K_y, sign=1) * K_r
+    np.testing.assert_allclose(np.ravel(Tyr(s)), H[0, 0], rtol=1e-6, atol=1e-10)
+
+
+def test_weighted_closed_loop_below_gamma(G, design):
+    """Every entry of T_zw is bounded by the achieved gamma (H-inf norm >= entry norm)."""
+    T = tzw_formula(G, design.K_r, design.K_y, design.weights, np.logspace(-3, 4, 3000))
+    assert np.max(np.abs(T)) <= design.synthesis.gamma_achieved * (1 + 1e-6)
+
+
+def test_printed_wu_gives_useless_gamma(G):
+    d = design_2dof(G, weight_set_1(reading="printed"))
+    assert d.synthesis.gamma_opt > 50
+
+
+def test_w_t_augmentation_eq_4_31(G):
+    base = weight_set_1(reading="role")
+    ws = WeightSet(base.W_p, base.W_u, base.M, W_T=control.tf([0.1], [1.0]), name="z3")
+    d = design_2dof(G, ws)
+    P = generalized_plant(G, ws)
+    assert P.noutputs == 5
+    T_lft = P.lft(d.K, nu=1, ny=2)(1j * OMEGA)
+    T_eq = tzw_formula(G, d.K_r, d.K_y, ws, OMEGA)
+    np.testing.assert_allclose(T_lft, T_eq, atol=1e-8 * np.max(np.abs(T_eq)))
+    # adding an output cannot lower the optimal gamma
+    assert d.synthesis.gamma_opt >= design_2dof(G, base).synthesis.gamma_opt * (1 - 1e-3)
+
+
+def test_reduced_controller_keeps_stability(G):
+    d = design_2dof(G, weight_set_2(reading="role"), order=10)
+    assert d.order == 10
+    assert np.max(closed_loop_2dof(G, d.K).poles().real) < 0
+
+
+def test_synthesis_is_fast(G):
+    ws = weight_set_2(reading="role")
+    design_2dof(G, ws)
+    t = time.perf_counter()
+    design_2dof(G, ws)
+    assert time.perf_counter() - t < 2.0   # benchmark target 0.5 s; loose here (shared CPU)
+
+
+# -- two-loop structure, eq. 4.34 ------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def two_loop(G):
+    K_lqg = -lqg.setpoint_lqg().controller[0, 1]
+    return design_two_loop(G, K_lqg)
+
+
+def test_two_loop_equivalence_exact(G, two_loop):
+    """The 2-DOF form of eq. 4.34 has the closed loop of the literal two-loop diagram."""
+    cl_diagram = two_loop_closed_loop(G, two_loop.K_lqg, two_loop.K_inf)
+    cl_2dof = closed_loop_2dof(G, two_loop.design.K)
+    s = 1j * OMEGA
+    a = cl_diagram(s)[:, 0, :]
+    b = cl_2dof(s)[:, 0, :]
+    np.testing.assert_allclose(a, b, rtol=1e-8, atol=1e-10)
+    pa, pb = np.sort_complex(cl_diagram.poles()), np.sort_complex(cl_2dof.poles())
+    np.testing.assert_allclose(pa, pb, rtol=1e-7, atol=1e-7)
+
+
+def test_two_loop_parts_are_eq_4_34(two_loop):
+    s = 1j * OMEGA
+    kl, ki = np.ravel(two_loop.K_lqg(s)), np.ravel(two_loop.K_inf(s))
+    K_r, K_y = split_controller(two_loop.design.K)
+    np.testing.assert_allclose(np.ravel(K_r(s)), kl * ki, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(np.ravel(K_y(s)), -kl * (1 + ki), rtol=1e-9, atol=1e-12)
+    # with a static K_inf = 0 the two-loop controller is the LQG feedback alone
+    K0 = two_loop_2dof(two_loop.K_lqg, control.ss([], [], [], [[0.0]]))
+    np.testing.assert_allclose(np.ravel(K0[0, 1](s)), -kl, rtol=1e-12)
+
+
+def test_two_loop_calibrated_margins(G, two_loop):
+    from lvlib.margins import loop_margins
+    m = loop_margins(-(G * two_loop.design.K_y))
+    assert m.stable
+    assert m.grm_db == pytest.approx(TWO_LOOP_TARGET[0], abs=0.05)
+    assert m.pm_deg == pytest.approx(TWO_LOOP_TARGET[1], abs=0.2)
+
+
+# -- bad input -------------------------------------------------------------------------------
+
+def test_integrator_weight_rejected(G):
+    with pytest.raises(ValueError, match="pole"):
+        generalized_plant(G, WeightSet(control.tf([1], [1, 0]), control_weight(10, 25, 0.01, 3),
+                                       model_reference(0.9, 2.0)))
+
+
+def test_strictly_proper_wu_rejected_before_sb10ad(G):
+    ws = WeightSet(performance_weight_1(3, 0.8, 0.5), control.tf([1.0], [1.0, 25.0]),
+                   model_reference(0.9, 2.0))
+    with pytest.raises(ValueError, match="biproper"):
+        generalized_plant(G, ws)
+    # the same plant assembled by hand has D12 = 0: the pre-check catches it
+    P = generalized_plant(G, weight_set_1())
+    D = np.array(P.D)
+    D[1, 2] = 0.0
+    P0 = control.ss(P.A, P.B, P.C, D)
+    t = time.perf_counter()
+    with pytest.raises(ValueError, match="D12"):
+        hinfsyn_bounded(P0, 2, 1)
+    assert time.perf_counter() - t < 1.0
+
+
+def test_undamped_mode_rejected():
+    G0 = control.ss(control.tf([7.07], [1, 0, -3.22]) + control.tf([30.0], [1, 0, 900.0]))
+    with pytest.raises(ValueError, match="imaginary axis"):
+        hinfsyn_bounded(generalized_plant(G0, weight_set_1()), 2, 1)
+
+
+def test_unstabilizable_rejected():
+    P = generalized_plant(rigid_plant(), weight_set_1())
+    B = np.array(P.B)
+    B[:, 2] = 0.0                       # u reaches nothing: the rigid body cannot be stabilized
+    D = np.array(P.D)
+    with pytest.raises(ValueError):
+        check_hinf_assumptions(control.ss(P.A, B, P.C, D), 2, 1)
+
+
+def test_bad_partition_and_non_siso():
+    P = generalized_plant(rigid_plant(), weight_set_1())
+    with pytest.raises(ValueError, match="partition"):
+        check_hinf_assumptions(P, 0, 1)
+    with pytest.raises(ValueError, match="SISO"):
+        generalized_plant(control.ss(np.eye(2) * -1, np.eye(2), np.eye(2), np.zeros((2, 2))),
+                          weight_set_1())
+    with pytest.raises(ValueError):
+        reduce_controller(control.ss(-np.eye(2), np.ones((2, 1)), np.ones((1, 2)), 0), 3)
+
+
+def test_inner_loop_must_be_stable():
+    with pytest.raises(ValueError, match="unstable"):
+        inner_plant(plant(), control.ss([], [], [], [[0.0]]))
+
+
+def _sleep(seconds):
+    time.sleep(seconds)
+    return 0
+
+
+def test_run_time_is_bounded():
+    t = time.perf_counter()
+    with pytest.raises(TimeoutError):
+        _run_bounded(_sleep, (30.0,), 0.3, "sleep")
+    assert time.perf_counter() - t < 3.0
+    assert _run_bounded(_sleep, (0.0,), 5.0, "sleep") == 0
+
+
+def test_infeasible_gamma_range_reports():
+    settings = HinfSettings(gamma_max=1e-3, gamma_start=1e-4)
+    with pytest.raises(RuntimeError, match="admissible"):
+        design_2dof(plant(PlantParams()), weight_set_1(), settings=settings)
