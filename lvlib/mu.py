@@ -58,7 +58,7 @@ from .uncertainty import (NPARAM, PARAM_NAMES, batch_plant_matrices, check_delta
                           closed_loop_matrices, feedback_matrices, nominal_vector,
                           relative_ranges, sample_uniform, sample_vertices)
 
-__all__ = ["LFT", "plant_lft", "lft_plant_matrices", "closed_loop_lft", "mu_upper",
+__all__ = ["LFT", "plant_lft", "lft_plant_matrices", "closed_loop_lft", "mu_upper", "dg_upper",
            "complex_mu_upper", "WorstCase", "worst_case", "MuResult", "mu_analysis"]
 
 
@@ -216,8 +216,124 @@ def _certify(Z: np.ndarray, d: np.ndarray, g: np.ndarray) -> float:
     return float(np.sqrt(max(lam, 0.0)))
 
 
-def mu_upper(M: control.StateSpace, omega: np.ndarray, warm: bool = True) -> np.ndarray:
-    """Mixed real-mu upper bound (AB13MD, 1x1 real blocks, certified) of ``M(j w)``.
+def _dg_fg(theta: np.ndarray, Z: np.ndarray) -> tuple[float, np.ndarray]:
+    """``lambda_max`` of the scaled D-G matrix and its gradient in ``theta = [x, gamma]``.
+
+    ``Zh = E Z E^-1`` with ``E = diag(exp(x/2))`` (so ``D = E^2``), ``Gamma = diag(gamma)``
+    (``G = D^(1/2) Gamma D^(1/2)``) and ``H = Zh^H Zh + j (Gamma Zh - Zh^H Gamma)``; then
+    ``mu <= sqrt(lambda_max(H))`` for every ``theta`` (Fan-Tits-Doyle, real 1x1 blocks).
+    """
+    m = Z.shape[0]
+    x, gam = np.clip(theta[:m], -60.0, 60.0), theta[m:]
+    e = np.exp(0.5 * x)
+    Zh = (e[:, None] * Z) / e[None, :]
+    ZhH = Zh.conj().T
+    H = ZhH @ Zh + 1j * (gam[:, None] * Zh - ZhH * gam[None, :])
+    H = 0.5 * (H + H.conj().T)
+    lam, V = np.linalg.eigh(H)
+    v = V[:, -1]
+    u = Zh @ v
+    uv = u * v.conj()
+    g_gam = -2.0 * uv.imag
+    g_x = (np.abs(u) ** 2 - (v * (ZhH @ u).conj()).real
+           - (uv * gam - v * (ZhH @ (gam * v)).conj()).imag)
+    return float(lam[-1]), np.concatenate([g_x, g_gam])
+
+
+def dg_upper(Z: np.ndarray, theta0: np.ndarray | None = None,
+             maxiter: int = 150) -> tuple[float, np.ndarray]:
+    """Real-mu upper bound of one matrix by minimizing the D-G bound over the scalings.
+
+    Every diagonal entry of the uncertainty is a 1x1 real block.  The scalings are
+    optimized with BFGS (analytic gradient of ``lambda_max``) from the better of
+    ``theta0`` and the Osborne-balanced complex-mu scaling; the returned value is
+    ``sqrt(lambda_max)`` *at the final scalings*, hence a valid upper bound however
+    well the optimizer converged.
+
+    Returns
+    -------
+    bound : float
+    theta : ndarray
+        Final scalings (warm start for a nearby frequency).
+    """
+    Z = np.ascontiguousarray(Z, dtype=complex)
+    m = Z.shape[0]
+    starts = [np.concatenate([2.0 * np.log(_balance(Z)), np.zeros(m)])]
+    if theta0 is not None:
+        starts.append(np.asarray(theta0, float))
+    vals = [_dg_fg(t, Z)[0] for t in starts]
+    th = starts[int(np.argmin(vals))]
+    res = minimize(_dg_fg, th, args=(Z,), jac=True, method="BFGS",
+                   options={"maxiter": maxiter, "gtol": 1e-9})
+    th = res.x if res.fun <= min(vals) else th
+    lam = _dg_fg(th, Z)[0]
+    return float(np.sqrt(max(lam, 0.0))), th
+
+
+def _batch_dg_fg(theta: np.ndarray, Z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Vectorized :func:`_dg_fg` over a stack of matrices ``Z`` (F, m, m)."""
+    F, m, _ = Z.shape
+    x = np.clip(theta[:, :m], -60, 60); gam = theta[:, m:]
+    e = np.exp(0.5*x)
+    Zh = e[:, :, None]*Z/e[:, None, :]
+    ZhH = np.conj(np.swapaxes(Zh, 1, 2))
+    H = ZhH@Zh + 1j*(gam[:, :, None]*Zh - ZhH*gam[:, None, :])
+    H = 0.5*(H + np.conj(np.swapaxes(H, 1, 2)))
+    lam, V = np.linalg.eigh(H)
+    v = V[:, :, -1]
+    u = np.einsum("fij,fj->fi", Zh, v)
+    uv = u*v.conj()
+    g_gam = -2*uv.imag
+    zu = np.einsum("fij,fj->fi", ZhH, u)
+    zgv = np.einsum("fij,fj->fi", ZhH, gam*v)
+    g_x = np.abs(u)**2 - (v*zu.conj()).real - (uv*gam - v*zgv.conj()).imag
+    return lam[:, -1], np.concatenate([g_x, g_gam], axis=1)
+
+def _batch_bfgs(Z: np.ndarray, theta0: np.ndarray, iters: int = 60) -> tuple[np.ndarray, np.ndarray]:
+    """BFGS with Armijo backtracking on every frequency at once (independent problems).
+
+    Returns the certified bounds ``sqrt(lambda_max)`` at the final scalings and the scalings.
+    """
+    F = Z.shape[0]; p = theta0.shape[1]
+    th = theta0.copy()
+    f, g = _batch_dg_fg(th, Z)
+    Hi = np.broadcast_to(np.eye(p), (F, p, p)).copy()
+    for it in range(iters):
+        d = -np.einsum("fij,fj->fi", Hi, g)
+        gd = np.einsum("fi,fi->f", g, d)
+        bad = gd >= 0
+        if bad.any():
+            Hi[bad] = np.eye(p); d[bad] = -g[bad]; gd[bad] = -np.einsum("fi,fi->f", g[bad], g[bad])
+        alpha = np.ones(F)
+        fn, gn = _batch_dg_fg(th + d, Z)
+        todo = fn > f + 1e-4*alpha*gd
+        for _ in range(30):
+            if not todo.any(): break
+            alpha[todo] *= 0.3
+            idx = np.nonzero(todo)[0]
+            f2, g2 = _batch_dg_fg(th[idx] + alpha[idx, None]*d[idx], Z[idx])
+            fn[idx] = f2; gn[idx] = g2
+            todo[idx] = f2 > f[idx] + 1e-4*alpha[idx]*gd[idx]
+        acc = ~todo
+        s = alpha[:, None]*d; y = gn - g
+        sy = np.einsum("fi,fi->f", s, y)
+        th = np.where(acc[:, None], th + s, th)
+        f = np.where(acc, fn, f); g = np.where(acc[:, None], gn, g)
+        upd = acc & (sy > 1e-12)
+        if upd.any():
+            rho = 1.0/sy[upd]; S = s[upd]; Y = y[upd]; Hu = Hi[upd]
+            I = np.eye(p)[None]
+            A = I - rho[:, None, None]*S[:, :, None]*Y[:, None, :]
+            Hi[upd] = A@Hu@np.swapaxes(A, 1, 2) + rho[:, None, None]*S[:, :, None]*S[:, None, :]
+        reset = acc & ~(sy > 1e-12)
+        Hi[reset] = np.eye(p)
+    return np.sqrt(np.maximum(f, 0)), th
+
+
+def mu_upper(M: control.StateSpace, omega: np.ndarray, iters: int = 60,
+             method: str = "dg", theta0: np.ndarray | None = None,
+             return_scalings: bool = False):
+    """Mixed real-mu upper bound of ``M(j w)`` for 14 real 1x1 blocks, per frequency.
 
     Parameters
     ----------
@@ -225,34 +341,54 @@ def mu_upper(M: control.StateSpace, omega: np.ndarray, warm: bool = True) -> np.
         Square closed-loop ``M(s)`` from :func:`closed_loop_lft`.
     omega
         Frequencies [rad/s].
-    warm
-        Warm-start AB13MD from the previous frequency.
+    iters
+        BFGS iterations (``method="dg"``): all frequencies are optimized at once
+        (vectorized eigenvalue decompositions), each from the better of its
+        Osborne-balanced complex-mu scaling and ``theta0``.
+    method
+        ``"dg"`` (default) or ``"ab13md"``: SLICOT AB13MD via slycot (same bound
+        family; measured 0.4-30 s per frequency for this 14 x 14 real structure on
+        this machine, so only for cross-checks; its scalings are re-certified).
+    theta0
+        Optional warm-start scalings, shape (len(omega), 28).
+    return_scalings
+        Also return the final scalings.
 
     Returns
     -------
     ndarray
-        Upper bound per frequency [-].
+        Upper bound per frequency: the smaller of the certified D-G bound and the
+        complex-mu bound (both valid), in the order of ``omega``.
     """
     w = np.asarray(omega, float).ravel()
-    Mw = ss_freqresp(M.A, M.B, M.C, M.D, w)
-    m = Mw.shape[1]
-    nblock = np.ones(m, dtype=np.int64)
-    itype = np.ones(m, dtype=np.int64)
-    out = np.empty(w.size)
-    x = None
-    for k in range(w.size):
-        Z = Mw[k]
-        cub = complex_mu_upper(Z)
-        try:
-            if warm and x is not None:
-                _, d, g, x = slycot.ab13md(Z, nblock, itype, x)
-            else:
-                _, d, g, x = slycot.ab13md(Z, nblock, itype)
-            ub = _certify(Z, d, g)
-        except Exception:  # noqa: BLE001 - any Fortran failure: fall back to complex bound
-            ub, x = np.inf, None
-        out[k] = min(ub, cub)
-    return out
+    Mw = np.ascontiguousarray(ss_freqresp(M.A, M.B, M.C, M.D, w))
+    F, m, _ = Mw.shape
+    if F == 0:
+        return (np.zeros(0), np.zeros((0, 2 * m))) if return_scalings else np.zeros(0)
+    dbal = np.array([_balance(Z) for Z in Mw])
+    cub = np.array([float(np.linalg.norm((d[:, None] * Z) / d[None, :], 2))
+                    for d, Z in zip(dbal, Mw)])
+    if method == "dg":
+        th = np.concatenate([2.0 * np.log(dbal), np.zeros((F, m))], axis=1)
+        if theta0 is not None:
+            t0 = np.asarray(theta0, float)
+            better = _batch_dg_fg(t0, Mw)[0] < _batch_dg_fg(th, Mw)[0]
+            th[better] = t0[better]
+        ub, th = _batch_bfgs(Mw, th, iters)
+    elif method == "ab13md":
+        ub = np.empty(F)
+        th = np.zeros((F, 2 * m))
+        for k in range(F):
+            try:
+                _, d, g, _ = slycot.ab13md(Mw[k], np.ones(m, dtype=np.int64),
+                                           np.ones(m, dtype=np.int64))
+                ub[k] = _certify(Mw[k], d, g)
+            except Exception:  # noqa: BLE001 - Fortran failure: keep the complex bound
+                ub[k] = np.inf
+    else:
+        raise ValueError(f"unknown method {method!r}")
+    out = np.minimum(ub, cub)
+    return (out, th) if return_scalings else out
 
 
 @dataclass(frozen=True)
@@ -282,7 +418,7 @@ def _cl_eigs(nominal, controller, deltas, ranges):
     return np.linalg.eigvals(closed_loop_matrices(A, B, C, controller))
 
 
-def _bisect_scale(nominal, controller, dirs, ranges, smax=4.0, iters=30):
+def _bisect_scale(nominal, controller, dirs, ranges, smax=3.0, iters=30):
     """Per direction (rows, ``max|dir| = 1``): smallest s in (0, smax] with an unstable loop."""
     dirs = np.atleast_2d(dirs)
     hi = np.full(dirs.shape[0], smax)
@@ -331,7 +467,7 @@ def _abscissa_and_grad(nominal, controller, delta, ranges):
 
 
 def worst_case(nominal: PlantParams, controller: control.StateSpace, seed: int = 0,
-               n_random: int = 512, n_local: int = 4, smax: float = 4.0,
+               n_random: int = 512, n_local: int = 4, smax: float = 3.0,
                ranges: cp.UncertaintyRanges = cp.UNCERTAINTY) -> WorstCase:
     """Smallest destabilizing real perturbation found by search (a mu lower bound).
 
@@ -346,8 +482,8 @@ def worst_case(nominal: PlantParams, controller: control.StateSpace, seed: int =
     n_local
         Best candidates refined by local optimization.
     smax
-        Largest box scale searched (1 = Table 4.1 box); scales must keep the
-        parameters physical (``smax * max r < 1``).
+        Largest box scale searched (1 = Table 4.1 box); it must keep the bending
+        frequencies and damping ratios positive (``smax * 0.3 < 1``).
 
     Returns
     -------
@@ -360,8 +496,8 @@ def worst_case(nominal: PlantParams, controller: control.StateSpace, seed: int =
         If the nominal closed loop is unstable or ``smax`` makes parameters unphysical.
     """
     r = relative_ranges(ranges)
-    if smax * r.max() >= 1.0:
-        raise ValueError(f"smax = {smax} makes some parameter change sign (max r = {r.max()})")
+    if smax * r[5:].max() >= 1.0:
+        raise ValueError(f"smax = {smax} makes a frequency or damping ratio non-positive")
     if _cl_eigs(nominal, controller, np.zeros((1, NPARAM)), ranges).real.max() >= 0:
         raise ValueError("nominal closed loop is unstable: mu lower bound is meaningless")
     dirs = np.vstack([sample_vertices(), sample_uniform(n_random, seed)])
@@ -438,48 +574,67 @@ class MuResult:
 def mu_analysis(nominal: PlantParams, controller: control.StateSpace, n_freq: int = 200,
                 w_min: float = 0.1, w_max: float = 300.0, seed: int = 0,
                 ranges: cp.UncertaintyRanges = cp.UNCERTAINTY,
-                lower: WorstCase | None = None) -> MuResult:
+                lower: WorstCase | None = None, iters: int = 60) -> MuResult:
     """Upper bound on a log grid, refined near peaks; lower bound by :func:`worst_case`.
 
     Refinement adds points (i) around every lightly damped closed-loop pole, (ii)
-    around the worst-case frequency of the lower bound, (iii) around the top grid
-    peaks, then golden-section-like local maximization of the upper bound there.
+    around the worst-case frequency of the lower bound, (iii) around the three
+    highest grid points, then zooms in (six rounds of shrinking 9-point stencils)
+    around the three highest points found.
+
+    Raises
+    ------
+    ValueError
+        If the nominal closed loop is unstable (mu is then meaningless).
     """
     lft = plant_lft(nominal, ranges)
     M = closed_loop_lft(lft, controller)
+    lam = np.linalg.eigvals(np.asarray(M.A))
+    if lam.real.max() >= 0:
+        raise ValueError("nominal closed loop is unstable: mu-analysis needs a stable M")
     w0 = np.logspace(np.log10(w_min), np.log10(w_max), n_freq)
-    u0 = mu_upper(M, w0)
+    u0, th0 = mu_upper(M, w0, iters=iters, return_scalings=True)
     if lower is None:
         lower = worst_case(nominal, controller, seed=seed, ranges=ranges)
+
+    def warm(ws: np.ndarray) -> np.ndarray:
+        j = np.clip(np.searchsorted(w0, ws), 0, n_freq - 1)
+        return th0[j]
+
     extra = []
-    lam = np.linalg.eigvals(np.asarray(M.A))
     for p in lam:
         wp, sg = abs(p.imag), abs(p.real)
         if w_min < wp < w_max and sg < 0.2 * wp:
-            extra.append(wp + max(sg, 1e-3) * np.linspace(-6, 6, 25))
-    if np.isfinite(lower.freq):
-        extra.append(lower.freq * (1 + np.linspace(-0.02, 0.02, 41)))
-    top = np.argsort(-u0)[:3]
-    for i in top:
-        lo, hi = w0[max(i - 1, 0)], w0[min(i + 1, n_freq - 1)]
-        extra.append(np.linspace(lo, hi, 15))
-    we = np.unique(np.concatenate(extra)) if extra else np.zeros(0)
-    we = we[(we > 0)]
-    ue = mu_upper(M, we) if we.size else np.zeros(0)
+            extra.append(wp + max(sg, 1e-3 * wp) * np.linspace(-6, 6, 13))
+    if np.isfinite(lower.freq) and w_min < lower.freq < w_max:
+        extra.append(lower.freq * (1 + np.linspace(-0.01, 0.01, 21)))
+    for i in np.argsort(-u0)[:3]:
+        extra.append(np.linspace(w0[max(i - 1, 0)], w0[min(i + 1, n_freq - 1)], 11))
+    we = np.unique(np.concatenate(extra))
+    we = we[(we >= w_min) & (we <= w_max)]
+    ue, the = mu_upper(M, we, iters=iters, theta0=warm(we), return_scalings=True)
     w_all = np.concatenate([w0, we])
     u_all = np.concatenate([u0, ue])
-    # local maximization around the best three points
-    for i in np.argsort(-u_all)[:3]:
-        wc = w_all[i]
-        h = 0.002 * wc
-        for _ in range(6):
-            ws = wc + h * np.linspace(-2, 2, 9)
-            ws = ws[ws > 0]
-            us = mu_upper(M, ws)
-            w_all = np.concatenate([w_all, ws])
-            u_all = np.concatenate([u_all, us])
-            wc = ws[np.argmax(us)]
-            h *= 0.35
+    t_all = np.concatenate([th0, the])
+    centers = w_all[np.argsort(-u_all)[:3]]
+    cth = t_all[np.argsort(-u_all)[:3]]
+    h = 0.003 * centers
+    for _ in range(6):
+        ws = (centers[:, None] + h[:, None] * np.linspace(-1, 1, 9)[None, :]).ravel()
+        ok = ws > 0
+        us, ths = mu_upper(M, ws[ok], iters=iters, theta0=np.repeat(cth, 9, axis=0)[ok],
+                           return_scalings=True)
+        w_all = np.concatenate([w_all, ws[ok]])
+        u_all = np.concatenate([u_all, us])
+        t_all = np.concatenate([t_all, ths])
+        ub = np.full(ws.size, -np.inf)
+        ub[ok] = us
+        tb = np.zeros((ws.size, t_all.shape[1]))
+        tb[ok] = ths
+        k = ub.reshape(3, 9).argmax(1)
+        centers = ws.reshape(3, 9)[np.arange(3), k]
+        cth = tb.reshape(3, 9, -1)[np.arange(3), k]
+        h = h * 0.3
     o = np.argsort(w_all)
     w_all, u_all = w_all[o], u_all[o]
     k = int(np.argmax(u_all))

@@ -40,10 +40,10 @@ class Vehicle:
 
     m0: float = 200_000.0
     t_vac: float = 3_000_000.0
-    isp: float = 300.0
+    isp: float = 290.0
     exit_area: float = 3.0
     s_ref: float = 9.62
-    throttle: ThrottleBucket = field(default_factory=lambda: ThrottleBucket(level=0.70, t_down=30.0, t_up=70.0, ramp=8.0))
+    throttle: ThrottleBucket = field(default_factory=lambda: ThrottleBucket(level=0.955, t_down=35.0, t_up=75.0, ramp=8.0))
     aero: AeroTable = field(default_factory=default_aero_table)
     l_cp: float = 8.0
     l_cg: float = 12.0

@@ -1,0 +1,227 @@
+"""Monte Carlo robustness checks over the Table 4.1 uncertainty box (section 4.2, Table 4.2).
+
+* :func:`sample_margins` — the dissertation's "50 samples": exact margins
+  (:func:`lvlib.margins.loop_margins`) of each perturbed loop, worst case per column.
+* :func:`stability_map` — 10^4 (or more) samples: closed-loop eigenvalues, vectorized;
+  fraction unstable and the frequencies of the unstable poles.
+* :func:`grid_margins` — vectorized margins of many loops from a dense common grid
+  (no refinement, no interval classification; valid for loops that are stable at
+  unit gain, where the stable gain window is bounded by the nearest critical gains
+  below and above 1).
+* :func:`step_responses` — closed-loop step responses of perturbed plants.
+
+All random draws come from ``numpy.random.default_rng(seed)`` via
+:func:`lvlib.uncertainty.sample_uniform`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import control
+import numpy as np
+
+from . import control_params as cp
+from .flexplant import PlantParams, plant
+from .lqg import closed_loop
+from .margins import LoopMargins, loop_gain, loop_margins, ss_freqresp
+from .uncertainty import (batch_freqresp, check_delta, closed_loop_eigvals,
+                          feedback_matrices, perturbed_params, sample_uniform)
+
+__all__ = ["SampleMargins", "sample_margins", "StabilityMap", "stability_map",
+           "GridMargins", "grid_margins", "step_responses"]
+
+
+@dataclass(frozen=True)
+class SampleMargins:
+    """Exact margins of perturbed loops.
+
+    Attributes
+    ----------
+    delta : ndarray (N, 11)
+        Normalized samples.
+    margins : tuple of LoopMargins
+        One per sample.
+    stable : ndarray of bool (N,)
+    worst_grm_db, worst_gm_db, worst_pm_deg : float
+        Largest GRM (closest to 0 dB), smallest GM, smallest PM over all samples [dB, deg].
+        For an unstable sample the margins refer to its nearest stable gain window
+        (negative GM, as in Table 4.2).
+    """
+
+    delta: np.ndarray
+    margins: tuple[LoopMargins, ...]
+    stable: np.ndarray
+    worst_grm_db: float
+    worst_gm_db: float
+    worst_pm_deg: float
+
+    @property
+    def n_unstable(self) -> int:
+        """Number of unstable closed loops."""
+        return int(np.sum(~self.stable))
+
+
+def sample_margins(nominal: PlantParams, controller: control.StateSpace, n: int = 50,
+                   seed: int = 2018, delta: np.ndarray | None = None,
+                   ranges: cp.UncertaintyRanges = cp.UNCERTAINTY) -> SampleMargins:
+    """Exact margins of ``n`` seeded uniform samples (or of the given ``delta``).
+
+    Parameters
+    ----------
+    nominal, ranges
+        Plant family.
+    controller
+        2-DOF controller (inputs ``[r, y]``), positive convention.
+    n, seed
+        Number of samples and seed (ignored if ``delta`` is given).
+    """
+    d = sample_uniform(n, seed) if delta is None else check_delta(delta)
+    ms = []
+    for row in d:
+        G = plant(perturbed_params(nominal, row, ranges))
+        ms.append(loop_margins(loop_gain(G, controller)))
+    grm = np.array([m.grm_db for m in ms])
+    gm = np.array([m.gm_db for m in ms])
+    pm = np.array([m.pm_deg for m in ms])
+    return SampleMargins(d, tuple(ms), np.array([m.stable for m in ms]),
+                         float(np.nanmax(grm)) if grm.size else np.nan,
+                         float(np.nanmin(gm)) if gm.size else np.nan,
+                         float(np.nanmin(pm)) if pm.size else np.nan)
+
+
+@dataclass(frozen=True)
+class StabilityMap:
+    """Closed-loop stability over many samples.
+
+    Attributes
+    ----------
+    delta : ndarray (N, 11)
+    abscissa : ndarray (N,)
+        Largest closed-loop real part [1/s].
+    freq : ndarray (N,)
+        ``|Im|`` of the rightmost closed-loop pole [rad/s].
+    """
+
+    delta: np.ndarray
+    abscissa: np.ndarray
+    freq: np.ndarray
+
+    @property
+    def unstable(self) -> np.ndarray:
+        """Boolean mask of unstable samples."""
+        return self.abscissa >= 0
+
+    @property
+    def fraction_unstable(self) -> float:
+        """Fraction of unstable closed loops."""
+        return float(np.mean(self.unstable)) if self.abscissa.size else 0.0
+
+    def binned_fraction(self, i: int, j: int, bins: int = 10) -> np.ndarray:
+        """Fraction unstable on a ``bins x bins`` grid of parameters ``i`` (rows) and ``j``."""
+        edges = np.linspace(-1, 1, bins + 1)
+        bi = np.clip(np.digitize(self.delta[:, i], edges) - 1, 0, bins - 1)
+        bj = np.clip(np.digitize(self.delta[:, j], edges) - 1, 0, bins - 1)
+        tot = np.zeros((bins, bins))
+        bad = np.zeros((bins, bins))
+        np.add.at(tot, (bi, bj), 1.0)
+        np.add.at(bad, (bi, bj), self.unstable.astype(float))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(tot > 0, bad / tot, np.nan)
+
+
+def stability_map(nominal: PlantParams, controller: control.StateSpace, n: int = 10_000,
+                  seed: int = 4, ranges: cp.UncertaintyRanges = cp.UNCERTAINTY,
+                  delta: np.ndarray | None = None) -> StabilityMap:
+    """Closed-loop eigenvalues of ``n`` seeded uniform samples (vectorized)."""
+    d = sample_uniform(n, seed) if delta is None else check_delta(delta)
+    ev = closed_loop_eigvals(nominal, d, controller, ranges)
+    k = np.argmax(ev.real, axis=1)
+    top = ev[np.arange(ev.shape[0]), k]
+    return StabilityMap(d, top.real.copy(), np.abs(top.imag))
+
+
+@dataclass(frozen=True)
+class GridMargins:
+    """Vectorized grid margins of many loops (stable ones only; others ``nan``).
+
+    Attributes
+    ----------
+    grm_db, gm_db, pm_deg : ndarray (N,)
+        Per sample [dB, dB, deg]; ``nan`` for unstable samples.
+    """
+
+    grm_db: np.ndarray
+    gm_db: np.ndarray
+    pm_deg: np.ndarray
+
+
+def grid_margins(nominal: PlantParams, controller: control.StateSpace, delta: np.ndarray,
+                 stable: np.ndarray, omega: np.ndarray | None = None, chunk: int = 500,
+                 ranges: cp.UncertaintyRanges = cp.UNCERTAINTY) -> GridMargins:
+    """GRM/GM/PM of many *stable* loops ``L = -G K_y`` from one dense grid.
+
+    For a loop stable at unit gain the stable window is ``(k_lo, k_hi)`` with
+    ``k_lo`` the largest critical gain below 1 and ``k_hi`` the smallest above, so no
+    eigenvalue classification is needed.  Crossings are located by linear
+    interpolation on the grid (default: 6000 log points on 1e-3..1e3 rad/s) plus the
+    exact ``omega = 0`` point; accuracy is about 0.01 dB / 0.1 deg on this plant.
+    """
+    d = check_delta(delta)
+    stable = np.asarray(stable, bool)
+    w = np.logspace(-3, 3, 6000) if omega is None else np.asarray(omega, float)
+    Ak, Bk, Ck, Dk = feedback_matrices(controller)
+    ky = ss_freqresp(Ak, Bk, Ck, np.array([[Dk]]), w)[:, 0, 0]
+    ky0 = ss_freqresp(Ak, Bk, Ck, np.array([[Dk]]), np.array([0.0]))[0, 0, 0]
+    N = d.shape[0]
+    grm = np.full(N, np.nan)
+    gm = np.full(N, np.nan)
+    pm = np.full(N, np.nan)
+    idx_all = np.nonzero(stable)[0]
+    for i0 in range(0, idx_all.size, chunk):
+        idx = idx_all[i0:i0 + chunk]
+        L = -batch_freqresp(nominal, d[idx], w, ranges) * ky[None, :]
+        L0 = (-batch_freqresp(nominal, d[idx], np.array([0.0]), ranges)[:, 0] * ky0).real
+        im, re = L.imag, L.real
+        sc = np.sign(im[:, :-1]) * np.sign(im[:, 1:]) < 0
+        t = im[:, :-1] / (im[:, :-1] - im[:, 1:])
+        rx = re[:, :-1] + t * (re[:, 1:] - re[:, :-1])
+        kx = np.where(sc & (rx < 0), -1.0 / np.where(rx < 0, rx, -1.0), np.nan)
+        k0 = np.where(L0 < 0, -1.0 / np.where(L0 < 0, L0, -1.0), np.nan)
+        kall = np.concatenate([kx, k0[:, None]], axis=1)
+        below = np.where(kall < 1, kall, -np.inf).max(1)
+        above = np.where(kall > 1, kall, np.inf).min(1)
+        grm[idx] = np.where(below > 0, 20 * np.log10(np.where(below > 0, below, 1.0)), -np.inf)
+        gm[idx] = np.where(np.isfinite(above), 20 * np.log10(np.where(np.isfinite(above), above, 1.0)), np.inf)
+        lm = np.log(np.abs(L))
+        cc = np.sign(lm[:, :-1]) * np.sign(lm[:, 1:]) < 0
+        tt = lm[:, :-1] / (lm[:, :-1] - lm[:, 1:])
+        ph = np.angle(L)
+        dph = np.angle(L[:, 1:] / L[:, :-1])
+        phx = ph[:, :-1] + tt * dph
+        pmx = np.abs((np.degrees(phx) + 360.0) % 360.0 - 180.0)
+        pm[idx] = np.where(cc, pmx, np.inf).min(1)
+    return GridMargins(grm, gm, pm)
+
+
+def step_responses(nominal: PlantParams, controller: control.StateSpace, delta: np.ndarray,
+                   t: np.ndarray, ranges: cp.UncertaintyRanges = cp.UNCERTAINTY) -> np.ndarray:
+    """Unit step responses ``theta_m(t)`` [rad per rad of command] of perturbed closed loops.
+
+    Parameters
+    ----------
+    delta
+        Samples (N, 11); pass ``np.zeros((1, 11))`` for the nominal plant.
+    t
+        Time grid [s], uniformly spaced from 0.
+
+    Returns
+    -------
+    ndarray (N, len(t))
+    """
+    d = check_delta(delta)
+    t = np.asarray(t, float)
+    out = np.empty((d.shape[0], t.size))
+    for k, row in enumerate(d):
+        cl = closed_loop(plant(perturbed_params(nominal, row, ranges)), controller)
+        out[k] = control.step_response(cl[0, 0], T=t).outputs
+    return out

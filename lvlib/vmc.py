@@ -1,0 +1,492 @@
+"""Virtual motion camouflage (VMC) trajectory optimization in one subspace (dissertation 3.1.2-3.2.3).
+
+The aggressor (the vehicle) moves on the "camouflage" path (eq. 3.6, 3.19-3.21)
+
+    x_a(t) = x_r + v(t) (x_p(t) - x_r),
+
+fixed by the reference point ``x_r`` (constant), the virtual prey ``x_p(t)`` and the path control
+parameter (PCP) ``v(t)`` {cite}`xu2010phantom,xu2012sequential`.  ``v`` is a polynomial through its
+values at the N + 1 LGL nodes (eq. 3.12-3.14, :mod:`lvlib.lgl`).
+
+Subspace (eq. 3.30-3.31).  The reference point starts on the initial-velocity tangent,
+``x_r = x_a,0 + k xdot_a,0``; the prey is the cubic (per axis) meeting the 12 boundary conditions,
+plus an optional correction ``delta(t)`` that keeps them (used by the sequential VMC of
+:mod:`lvlib.svmc`), in one of two parametrizations:
+
+* ``'smooth'`` (default): ``delta(t) = sum_k c_k (1 - tau^2)^2 P_k(tau)``, ``k < n_modes``, one set of
+  coefficients per axis; each mode vanishes with its slope at both ends;
+* ``'nodes'`` (the dissertation's eq. 3.47): the prey values at the interior nodes 2..N-2 (nodes 1 and
+  N-1 computed so that the prey's end velocities stay put).
+
+Boundary conditions (Remark 1): ``v_0 = v_N = 1`` and ``x_a = x_p`` at both ends give the positions;
+``v_1`` and ``v_(N-1)`` are computed from ``(D v)_0 = (D v)_N = 0`` (then ``xdot_a = xdot_p`` at both
+ends, the velocities).  Only ``v_2 .. v_(N-2)`` are optimized, and every boundary condition holds
+exactly, whatever they are.
+
+Guidance inversion (eq. 3.22-3.23): ``theta = asin(-m Z''/f_x)``, ``psi = atan2(Y'', X'' + g)`` from
+the path acceleration and the predetermined thrust f_x = T - D (sign convention of
+:mod:`lvlib.dynamics`).  Dynamic consistency (eq. 3.24-3.27, 3.33): the path's speed rate
+``Vdot = xdot_a . xddot_a / V`` must match ``Vdot_d = (f_x/m) e . (xdot_a / V) - g Xdot_a / V`` (eq.
+3.24 with f_y = f_z = 0, see the errata) within ``vdot_tol``; with ``consistency='norm'`` the exact
+condition ``| xddot_a + g e_X | - f_x/m`` is bounded instead.  alpha, beta, Q and Q alpha_T come from
+the body axis ``e(theta, psi)`` and the air-relative velocity (the model of :mod:`lvlib.dynamics`).
+
+Objective (eq. 3.32, 3.42) in a smooth epigraph form: minimize ``S`` subject to
+``(Q alpha_T)_k^2 <= S`` at every node [(kPa rad)^2], with the constraints of eq. 3.43 (plus
+``S <= qalpha_max^2``, the limit of Table 3.1, if ``VMCOptions.qalpha_limit``).  Everything is one
+CasADi expression graph: exact derivatives, compiled once per problem (:class:`VMCProblem`), solved
+by the shared SQP solver :mod:`lvlib.sqp`.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field, replace
+from typing import Literal
+
+import numpy as np
+
+from .dynamics import _forces, evaluate3
+from .lgl import lgl, time_nodes
+from .sqp import NLP, SQPOptions
+from .trajectory import Guidance, TrajectoryResult, reintegrate
+
+__all__ = ["VMCOptions", "Boundary", "Subspace", "VMCProblem", "VMCSolution", "solve_vmc",
+           "prey_cubic", "end_elimination"]
+
+_XS = 1e4       # reference-point scaling [m]  (10 km)
+_CS = 1e3       # prey-correction scaling [m]  (1 km)
+_QS = 1e3       # cost scaling: kPa rad
+
+
+@dataclass(frozen=True)
+class VMCOptions:
+    """Options of the VMC subspace problem (eq. 3.42-3.43).
+
+    Attributes
+    ----------
+    vdot_tol : bound on |Vdot - Vdot_d| (eq. 3.33) [m/s^2]; the dissertation's value is 1
+    consistency : 'vdot' (eq. 3.24-3.27, the speed rate) or 'norm' (|r'' + g e_X| - f_x/m)
+    k_ref : scale factor k of the reference point on the initial-velocity tangent (eq. 3.30) [s]
+    v_bounds : bounds on the free PCP values v_2 .. v_(N-2) [-] (keeps SLSQP from diverging)
+    theta_max : bound on |theta| and |psi| (eq. 3.36-3.37), slightly inside pi/2 [rad]
+    qalpha_limit : also require max Q alpha_T <= the scenario's qalpha_max (Table 3.1)
+    prey : 'smooth' or 'nodes' parametrization of the prey correction (module docstring)
+    n_modes : number of smooth prey-correction modes per axis ('smooth' only; capped at N - 1)
+    elastic_penalty : weight of the slack that relaxes every constraint in the subspace NLP
+    interp : interpolation of the nodal commands for re-integration ('lagrange', 'pchip', 'linear')
+    reintegrate : fly the guidance through eq. 3.18 after solving
+    sqp : the shared SLSQP settings
+    """
+
+    vdot_tol: float = 1.0
+    consistency: Literal["vdot", "norm"] = "vdot"
+    k_ref: float = -20.0
+    v_bounds: tuple[float, float] = (0.2, 3.0)
+    theta_max: float = float(np.deg2rad(89.0))
+    qalpha_limit: bool = True
+    prey: Literal["smooth", "nodes"] = "smooth"
+    n_modes: int = 5
+    elastic_penalty: float = 100.0
+    interp: str = "lagrange"
+    reintegrate: bool = True
+    sqp: SQPOptions = field(default_factory=SQPOptions)
+
+    def __post_init__(self):
+        if not (np.isfinite(self.vdot_tol) and self.vdot_tol > 0):
+            raise ValueError("VMCOptions: vdot_tol must be positive")
+        if self.consistency not in ("vdot", "norm"):
+            raise ValueError("VMCOptions: consistency must be 'vdot' or 'norm'")
+        if not np.isfinite(self.k_ref):
+            raise ValueError("VMCOptions: k_ref must be finite")
+        lo, hi = self.v_bounds
+        if not (np.isfinite(lo) and np.isfinite(hi) and lo < 1.0 < hi):
+            raise ValueError("VMCOptions: need finite v_bounds with lo < 1 < hi")
+        if not (0 < self.theta_max < np.pi / 2):
+            raise ValueError("VMCOptions: theta_max must lie in (0, pi/2)")
+        if self.prey not in ("smooth", "nodes"):
+            raise ValueError("VMCOptions: prey must be 'smooth' or 'nodes'")
+        if self.n_modes < 0:
+            raise ValueError("VMCOptions: n_modes must be >= 0")
+
+
+@dataclass(frozen=True)
+class Boundary:
+    """Boundary conditions eq. 3.38-3.41: times [s], positions [m] and velocities [m/s]."""
+
+    t0: float
+    tf: float
+    r0: np.ndarray
+    v0: np.ndarray
+    rf: np.ndarray
+    vf: np.ndarray
+
+    def __post_init__(self):
+        if not (np.isfinite(self.t0) and np.isfinite(self.tf)):
+            raise ValueError("Boundary: t0 and tf must be finite")
+        if self.tf <= self.t0:
+            raise ValueError(f"Boundary: need tf > t0, got t0={self.t0}, tf={self.tf}")
+        for name in ("r0", "v0", "rf", "vf"):
+            a = np.asarray(getattr(self, name), float)
+            if a.shape != (3,):
+                raise ValueError(f"Boundary: {name} must have 3 components")
+            if not np.all(np.isfinite(a)):
+                raise ValueError(f"Boundary: {name} must be finite, got {a}")
+            object.__setattr__(self, name, a)
+        if np.linalg.norm(self.v0) <= 0:
+            raise ValueError("Boundary: the initial velocity must be non-zero (eq. 3.30 uses its direction)")
+
+    @classmethod
+    def from_scenario(cls, sc) -> "Boundary":
+        r0, v0 = sc.initial_state
+        return cls(float(sc.t0), float(sc.tf), r0, v0, sc.r_f, sc.v_f)
+
+    def same_as(self, sc) -> bool:
+        b = Boundary.from_scenario(sc)
+        return (self.t0 == b.t0 and self.tf == b.tf and all(
+            np.array_equal(getattr(self, n), getattr(b, n)) for n in ("r0", "v0", "rf", "vf")))
+
+
+@dataclass(frozen=True)
+class Subspace:
+    """A VMC subspace: reference point ``x_r`` [m] and prey-correction coefficients ``c`` [m].
+
+    ``c`` has shape ``(n_c, 3)`` (one column per axis X, Y, Z); zeros give the cubic prey of eq. 3.31.
+    """
+
+    x_r: np.ndarray
+    c: np.ndarray
+
+    def __post_init__(self):
+        object.__setattr__(self, "x_r", np.asarray(self.x_r, float).reshape(3))
+        object.__setattr__(self, "c", np.asarray(self.c, float).reshape(-1, 3))
+        if not (np.all(np.isfinite(self.x_r)) and np.all(np.isfinite(self.c))):
+            raise ValueError("Subspace: x_r and c must be finite")
+
+    def vector(self) -> np.ndarray:
+        """Scaled parameter vector ``[x_r / 10 km, c / 1 km]`` of the compiled problem."""
+        return np.concatenate([self.x_r / _XS, self.c.ravel() / _CS])
+
+    @classmethod
+    def from_vector(cls, p) -> "Subspace":
+        p = np.asarray(p, float)
+        return cls(p[:3] * _XS, p[3:].reshape(-1, 3) * _CS)
+
+
+def end_elimination(D: np.ndarray, y0: float, yN: float):
+    """Affine map ``y = P w + q`` from the interior values ``w = y_2 .. y_(N-2)`` to all node values.
+
+    ``y_0 = y0``, ``y_N = yN`` and ``y_1``, ``y_(N-1)`` solve ``(D y)_0 = (D y)_N = 0`` (zero slope at
+    both ends: Lemmas 1-3 of {cite}`xu2012sequential`, Remark 1 of the dissertation).
+    """
+    N = D.shape[0] - 1
+    if N < 3:
+        raise ValueError("end_elimination: need N >= 3")
+    nf = N - 3
+    free = np.arange(2, N - 1)
+    M = np.array([[D[0, 1], D[0, N - 1]], [D[N, 1], D[N, N - 1]]])
+    Minv = np.linalg.inv(M)
+    P = np.zeros((N + 1, nf))
+    q = np.zeros(N + 1)
+    q[0], q[N] = y0, yN
+    P[free, np.arange(nf)] = 1.0
+    # rows 0 and N of D applied to the known part
+    rhs_q = -np.array([D[0, 0] * y0 + D[0, N] * yN, D[N, 0] * y0 + D[N, N] * yN])
+    rhs_P = -np.vstack([D[0, free], D[N, free]])
+    s_q = Minv @ rhs_q
+    s_P = Minv @ rhs_P
+    q[1], q[N - 1] = s_q
+    P[1], P[N - 1] = s_P
+    return P, q
+
+
+def prey_cubic(bc: Boundary, t):
+    """The cubic prey of eq. 3.31 (Hermite form) and its first two time derivatives at ``t``.
+
+    Returns three arrays of shape ``(len(t), 3)``: position [m], velocity [m/s], acceleration [m/s^2].
+    """
+    T = bc.tf - bc.t0
+    s = (np.atleast_1d(np.asarray(t, float)) - bc.t0) / T
+    s = s[:, None]
+    h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
+    d00, d10, d01, d11 = 6 * s**2 - 6 * s, 3 * s**2 - 4 * s + 1, -6 * s**2 + 6 * s, 3 * s**2 - 2 * s
+    e00, e10, e01, e11 = 12 * s - 6, 6 * s - 4, -12 * s + 6, 6 * s - 2
+    a, b, c, d = bc.r0, T * bc.v0, bc.rf, T * bc.vf
+    pos = h00 * a + h10 * b + h01 * c + h11 * d
+    vel = (d00 * a + d10 * b + d01 * c + d11 * d) / T
+    acc = (e00 * a + e10 * b + e01 * c + e11 * d) / T**2
+    return pos, vel, acc
+
+
+def _smooth_modes(tau, n_modes: int, T: float):
+    """Values and time derivatives of ``phi_k = (1 - tau^2)^2 P_k(tau)`` at ``tau`` (k < n_modes)."""
+    from numpy.polynomial import Polynomial, legendre as L
+
+    bump = Polynomial([1.0, 0.0, -1.0]) ** 2
+    B, B1, B2 = (np.zeros((len(tau), n_modes)) for _ in range(3))
+    for k in range(n_modes):
+        pk = Polynomial(L.leg2poly(np.eye(k + 1)[k])) * bump
+        B[:, k] = pk(tau)
+        B1[:, k] = pk.deriv(1)(tau) * (2.0 / T)
+        B2[:, k] = pk.deriv(2)(tau) * (2.0 / T) ** 2
+    return B, B1, B2
+
+
+@dataclass(frozen=True)
+class VMCSolution:
+    """Result of one subspace solve (:meth:`VMCProblem.solve`).
+
+    Attributes
+    ----------
+    u : free PCP values v_2 .. v_(N-2);  S : epigraph value [(kPa rad)^2]
+    subspace : the subspace solved in
+    success : SLSQP converged and every constraint of eq. 3.43 holds (to ``sqp.feas_tol``)
+    violation : largest constraint violation (scaled units: m/s^2, and fractions of the bounds)
+    status, message, iterations, n_fev, wall_time : from :class:`lvlib.sqp.SQPResult`
+    """
+
+    u: np.ndarray
+    S: float
+    subspace: Subspace
+    success: bool
+    violation: float
+    status: int
+    message: str
+    iterations: int
+    n_fev: int
+    wall_time: float
+
+
+class VMCProblem:
+    """The VMC subspace problem for one scenario and N, compiled once (CasADi + :class:`lvlib.sqp.NLP`).
+
+    Parameters
+    ----------
+    sc : Scenario
+    N : LGL order; the path has N + 1 nodes and N - 3 free PCP values (N >= 4)
+    options : VMCOptions
+    boundary : Boundary, default the scenario's (end of the vertical flight to t_f)
+
+    Raises
+    ------
+    ValueError
+        N < 4, t_f <= t_0, non-finite boundary conditions, or a wind that is not finite.
+    """
+
+    def __init__(self, sc, N: int = 20, options: VMCOptions = VMCOptions(), boundary: Boundary | None = None):
+        import casadi as ca
+
+        from ._backend import CASADI
+        from .reference import qalpha_squared_symbolic
+
+        if isinstance(N, bool) or not isinstance(N, (int, np.integer)) or N < 4:
+            raise ValueError(f"VMC: N must be an integer >= 4 (N - 3 free PCP nodes), got {N!r}")
+        N = int(N)
+        hs = np.linspace(0.0, 80_000.0, 33)
+        if not np.all(np.isfinite(sc.wind.velocity(hs))):
+            raise ValueError("VMC: the wind profile must be finite")
+        bc = Boundary.from_scenario(sc) if boundary is None else boundary
+        self.sc, self.N, self.options, self.bc = sc, N, options, bc
+        T = bc.tf - bc.t0
+        tau, w, D = lgl(N)
+        self.tau, self.weights, self.D = tau, w, D
+        self.t = time_nodes(N, bc.t0, bc.tf)
+        self.T = T
+        D1, D2 = (2.0 / T) * D, (2.0 / T) ** 2 * (D @ D)
+        Pv, qv = end_elimination(D, 1.0, 1.0)
+        self.Pv, self.qv = Pv, qv
+        # prey: cubic + B c  (values, d/dt, d2/dt2 at the nodes)
+        xp0, xp1, xp2 = prey_cubic(bc, self.t)
+        self.prey0 = (xp0, xp1, xp2)
+        if options.prey == "smooth":
+            nc = min(options.n_modes, N - 1)
+            B, B1, B2 = _smooth_modes(tau, nc, T)
+        else:
+            nc = N - 3
+            Pd, _ = end_elimination(D, 0.0, 0.0)
+            B, B1, B2 = Pd, D1 @ Pd, D2 @ Pd
+        self.n_c = nc
+        self.B = (B, B1, B2)
+        nu = N - 3
+        self.nu = nu
+        n = N + 1
+
+        u = ca.SX.sym("u", nu)
+        p = ca.SX.sym("p", 3 + 3 * nc)
+        S = ca.SX.sym("S")
+        xr = p[:3] * _XS
+        C = ca.reshape(p[3:], 3, nc).T * _CS if nc else ca.SX.zeros(0, 3)   # (nc, 3), row-major c
+        v = ca.DM(Pv) @ u + ca.DM(qv)
+        vd = ca.DM(D1) @ v
+        vdd = ca.DM(D2) @ v
+        g = sc.mission.g
+        cd = lambda M: sc.vehicle.aero.symbolic(M, "cd")
+        theta_l, psi_l, qa2_l, res_l, sarg_l, axg_l, ra_l = [], [], [], [], [], [], []
+        for k in range(n):
+            xp = [float(xp0[k, i]) + (ca.dot(ca.DM(B[k]), C[:, i]) if nc else 0) for i in range(3)]
+            xpd = [float(xp1[k, i]) + (ca.dot(ca.DM(B1[k]), C[:, i]) if nc else 0) for i in range(3)]
+            xpdd = [float(xp2[k, i]) + (ca.dot(ca.DM(B2[k]), C[:, i]) if nc else 0) for i in range(3)]
+            ra = [xr[i] + v[k] * (xp[i] - xr[i]) for i in range(3)]                       # eq. 3.19
+            va = [vd[k] * (xp[i] - xr[i]) + v[k] * xpd[i] for i in range(3)]              # eq. 3.20
+            aa = [vdd[k] * (xp[i] - xr[i]) + 2 * vd[k] * xpd[i] + v[k] * xpdd[i] for i in range(3)]  # 3.21
+            tk = float(self.t[k])
+            f0 = _forces(sc, tk, ra[0], va[0], va[1], va[2], 0.0, 0.0, CASADI, cd)
+            fx, m = f0["fx"], f0["mass"]
+            sarg = -m * aa[2] / fx                                                      # eq. 3.22
+            axg = aa[0] + g
+            th = ca.asin(ca.fmin(ca.fmax(sarg, -0.99999), 0.99999))
+            ps = ca.atan2(aa[1], axg)                                                    # eq. 3.23
+            f = _forces(sc, tk, ra[0], va[0], va[1], va[2], th, ps, CASADI, cd)
+            qa2 = qalpha_squared_symbolic(f)
+            V = ca.sqrt(va[0] ** 2 + va[1] ** 2 + va[2] ** 2)
+            if options.consistency == "vdot":
+                e = (ca.cos(th) * ca.cos(ps), ca.cos(th) * ca.sin(ps), -ca.sin(th))
+                vdot = (va[0] * aa[0] + va[1] * aa[1] + va[2] * aa[2]) / V                 # eq. 3.27
+                vdot_d = fx / m * (e[0] * va[0] + e[1] * va[1] + e[2] * va[2]) / V - g * va[0] / V  # 3.24
+                res = vdot - vdot_d
+            else:
+                res = ca.sqrt(axg**2 + aa[1] ** 2 + aa[2] ** 2) - fx / m
+            theta_l.append(th), psi_l.append(ps), qa2_l.append(qa2 / _QS**2), res_l.append(res)
+            sarg_l.append(sarg), axg_l.append(axg / g), ra_l.append(ca.vertcat(*ra, *va, *aa))
+        theta, psi = ca.vertcat(*theta_l), ca.vertcat(*psi_l)
+        qa2, res = ca.vertcat(*qa2_l), ca.vertcat(*res_l)
+        sarg, axg = ca.vertcat(*sarg_l), ca.vertcat(*axg_l)
+        tol = options.vdot_tol
+        b0 = sc.mission.theta0_max
+        smax = float(np.sin(options.theta_max))
+        # constraints of eq. 3.43, each scaled to O(1), as c(u, p) >= 0
+        cons = {
+            "vdot_hi": (tol - res) / tol,                       # eq. 3.33
+            "vdot_lo": (tol + res) / tol,
+            "theta0": ca.vertcat(b0 - theta[0], b0 + theta[0]) / b0,   # eq. 3.34
+            "psi0": ca.vertcat(b0 - psi[0], b0 + psi[0]) / b0,         # eq. 3.35
+            "theta": ca.vertcat(smax - sarg, smax + sarg),             # eq. 3.36 as |sin theta| <= sin(theta_max)
+            "psi": axg - 1e-3,                                         # eq. 3.37: X'' + g > 0
+        }
+        if options.qalpha_limit:
+            cons["qalpha"] = 1.0 - qa2 / (sc.mission.qalpha_max / _QS) ** 2
+        self.cons_names = list(cons)
+        self.cons_slices = {}
+        i0 = 0
+        for name, c in cons.items():
+            self.cons_slices[name] = slice(i0, i0 + c.shape[0])
+            i0 += c.shape[0]
+        gvec = ca.vertcat(*cons.values())
+        self.n_cons = int(gvec.shape[0])
+        tol_scale = np.ones(self.n_cons)
+        tol_scale[self.cons_slices["vdot_hi"]] = tol_scale[self.cons_slices["vdot_lo"]] = tol
+        self._g_unit = tol_scale                       # multiply a scaled row by this for physical units
+        # elastic form: one slack sigma >= 0 relaxes every row of eq. 3.43, with an exact L-inf
+        # penalty; sigma = 0 at the optimum of a feasible subspace, and an infeasible subspace gives
+        # its least-infeasible path (the point where the constraint correction linearizes)
+        sig = ca.SX.sym("sigma")
+        epi = S - qa2                                   # epigraph of eq. 3.32 in squared form
+        # variable scaling: v_j = 1 + s_j w_j with s_j = 1 / (largest constraint sensitivity of
+        # v_j at the initial subspace), so that the NLP Jacobian has O(1) columns; the end nodes,
+        # amplified by D^2, get the smallest s_j
+        jac0 = ca.Function("jac0", [u, p], [ca.jacobian(gvec, u)])
+        J0 = np.asarray(jac0(np.ones(nu), self.initial_subspace().vector()))
+        colmax = np.max(np.abs(J0), axis=0) if nu else np.ones(0)
+        self.u_scale = 1.0 / np.where(np.isfinite(colmax) & (colmax > 1e-8), colmax, 1.0)
+        w = ca.SX.sym("w", nu)
+        u_of_w = 1.0 + ca.DM(self.u_scale) * w
+        epi_w, g_w = ca.substitute([epi, gvec], [u], [u_of_w])
+        z = ca.vertcat(w, S, sig)
+        self.nlp = NLP(z, S + options.elastic_penalty * sig, c_ineq=[epi_w, g_w + sig], p=p, name=f"vmc{N}")
+        X = ca.vertcat(u, p)
+        self._cons_fun = ca.Function("vmc_cons", [u, p], [gvec, ca.jacobian(gvec, X)])
+        self._path_fun = ca.Function("vmc_path", [u, p], [ca.horzcat(*ra_l).T, theta, psi, qa2, res, v])
+
+    # ------------------------------------------------------------------------------------------
+    def initial_subspace(self, k: float | None = None, c=None) -> Subspace:
+        """``x_r = x_a,0 + k xdot_a,0`` (eq. 3.30) and the cubic prey (``c = 0``) unless given."""
+        k = self.options.k_ref if k is None else float(k)
+        cc = np.zeros((self.n_c, 3)) if c is None else np.asarray(c, float).reshape(self.n_c, 3)
+        return Subspace(self.bc.r0 + k * self.bc.v0, cc)
+
+    def path(self, u, sub: Subspace) -> dict:
+        """Node quantities of the path: t, r, v, a (n, 3), theta, psi, qalpha [Pa rad], res, pcp."""
+        P, th, ps, qa2, res, pcp = self._path_fun(np.asarray(u, float), sub.vector())
+        P = np.asarray(P)
+        return dict(t=self.t.copy(), r=P[:, 0:3], v=P[:, 3:6], a=P[:, 6:9], theta=np.asarray(th).ravel(),
+                    psi=np.asarray(ps).ravel(), qalpha=np.sqrt(np.maximum(np.asarray(qa2).ravel(), 0)) * _QS,
+                    res=np.asarray(res).ravel(), pcp=np.asarray(pcp).ravel())
+
+    def constraints(self, u, sub: Subspace):
+        """Scaled constraint vector ``c >= 0`` of eq. 3.43 and its Jacobian w.r.t. ``[u, p]``."""
+        c, J = self._cons_fun(np.asarray(u, float), sub.vector())
+        return np.asarray(c).ravel(), np.asarray(J)
+
+    def violation(self, u, sub: Subspace) -> float:
+        """Largest violation of eq. 3.43 (scaled rows: fraction of each bound)."""
+        c, _ = self.constraints(u, sub)
+        return float(max(0.0, np.max(-c)))
+
+    def bounds(self):
+        """Bounds of the NLP variables ``[w, S, sigma]`` (``v = 1 + u_scale w``)."""
+        lo, hi = self.options.v_bounds
+        lb = np.concatenate([(lo - 1.0) / self.u_scale, [0.0, 0.0]])
+        ub = np.concatenate([(hi - 1.0) / self.u_scale, [np.inf, np.inf]])
+        return lb, ub
+
+    def solve(self, sub: Subspace | None = None, u0=None) -> VMCSolution:
+        """Optimize the free PCP values in subspace ``sub`` from ``u0`` (default v = 1: the prey itself)."""
+        tic = time.perf_counter()
+        sub = self.initial_subspace() if sub is None else sub
+        if sub.c.shape != (self.n_c, 3):
+            raise ValueError(f"VMCProblem.solve: subspace has {sub.c.shape[0]} prey modes, expected {self.n_c}")
+        lo, hi = self.options.v_bounds
+        u0 = np.ones(self.nu) if u0 is None else np.clip(np.asarray(u0, float), lo, hi)
+        qa = self.path(u0, sub)["qalpha"]
+        S0 = float(np.max((qa / _QS) ** 2)) if np.all(np.isfinite(qa)) else 1.0
+        lb, ub = self.bounds()
+        z0 = np.concatenate([(u0 - 1.0) / self.u_scale, [S0, max(self.violation(u0, sub), 0.0)]])
+        r = self.nlp.solve(z0, lb, ub, p=sub.vector(), options=self.options.sqp)
+        u, S = 1.0 + self.u_scale * r.z[:self.nu], float(r.z[self.nu])
+        viol = self.violation(u, sub)
+        if not np.isfinite(viol):  # pragma: no cover - defensive
+            u, viol = u0, self.violation(u0, sub)
+        ok = bool(r.status == 0 and viol <= self.options.sqp.feas_tol)
+        wall = time.perf_counter() - tic
+        return VMCSolution(u=u, S=S, subspace=sub, success=ok, violation=viol, status=r.status,
+                           message=r.message, iterations=r.iterations, n_fev=r.n_fev, wall_time=wall)
+
+    # ------------------------------------------------------------------------------------------
+    def result(self, sol: VMCSolution, method: str = "vmc", wall_time: float | None = None,
+               iterations: int | None = None, n_fev: int | None = None, info: dict | None = None,
+               success: bool | None = None, message: str | None = None) -> TrajectoryResult:
+        """Package a subspace solution as a :class:`~lvlib.trajectory.TrajectoryResult` (+ re-integration)."""
+        P = self.path(sol.u, sol.subspace)
+        nodal = evaluate3(self.sc, P["t"], P["r"], P["v"], P["theta"], P["psi"])
+        guid = Guidance(P["t"], P["theta"], P["psi"], kind=self.options.interp)
+        rei = None
+        if self.options.reintegrate and self.bc.same_as(self.sc):
+            try:
+                rei = reintegrate(self.sc, guid)
+            except (ValueError, RuntimeError):
+                rei = None
+        ok = sol.success if success is None else success
+        c, _ = self.constraints(sol.u, sol.subspace)
+        viol_phys = {name: float(max(0.0, np.max(-c[s] * self._g_unit[s]))) for name, s in self.cons_slices.items()}
+        inf = dict(subspace=sol.subspace, u=sol.u, pcp=P["pcp"], path_accel=P["a"], consistency=P["res"],
+                   violations=viol_phys, sqp_status=sol.status, k_ref=self.options.k_ref, N=self.N,
+                   options=self.options)
+        inf.update(info or {})
+        return TrajectoryResult(
+            method=method, n_nodes=self.N + 1, nodal=nodal, cost_nodal=float(np.max(nodal.qalpha)),
+            reintegration=rei, constraint_violation=sol.violation, success=bool(ok),
+            message=sol.message if message is None else message,
+            iterations=sol.iterations if iterations is None else iterations,
+            n_fev=sol.n_fev if n_fev is None else n_fev,
+            wall_time=sol.wall_time if wall_time is None else wall_time, guidance=guid, info=inf)
+
+
+def solve_vmc(sc, N: int = 20, options: VMCOptions = VMCOptions(), subspace: Subspace | None = None,
+              u0=None) -> TrajectoryResult:
+    """One VMC subspace optimization (eq. 3.42-3.43) for scenario ``sc``; no subspace correction.
+
+    ``success`` is False (with ``constraint_violation`` > 0) when the subspace holds no feasible path,
+    which is the case for the initial subspace of this problem (see :func:`lvlib.svmc.solve_svmc`).
+    """
+    prob = VMCProblem(sc, N, options)
+    sol = prob.solve(subspace, u0)
+    return prob.result(sol, method="vmc")
