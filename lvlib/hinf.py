@@ -90,7 +90,7 @@ class HinfSettings:
     gamma_start: float = 1.0   # first trial of the bracketing (a normalized design has gamma ~ 1)
     gamma_min: float = 1e-6    # below this gamma_opt is taken as 0
     gamma_max: float = 1e8     # above this the design is reported infeasible
-    gamma_rtol: float = 1e-4   # bisection tolerance, << backoff - 1
+    gamma_rtol: float = 1e-3   # bisection tolerance, 10x below the 1 % backoff
 
 
 HINF_SETTINGS = HinfSettings()
