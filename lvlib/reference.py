@@ -26,14 +26,11 @@ import numpy as np
 from .dynamics import evaluate3, rhs3_symbolic
 from .trajectory import Guidance, TrajectoryResult, reintegrate
 
-__all__ = ["ReferenceOptions", "solve_reference"]
+__all__ = ["ReferenceOptions", "solve_reference", "gravity_turn", "downrange_gravity_turn",
+           "qalpha_squared_symbolic"]
 
 _XS = np.array([1e4, 1e4, 1e4, 1e3, 1e3, 1e3])   # state scaling: 10 km, 1 km/s
 _QS = 1e3                                          # cost scaling: kPa rad
-IPOPT_EXTRA: dict = {}
-TRAP = False
-FIXPSI = False
-OBJ = None
 
 
 @dataclass(frozen=True)
@@ -110,8 +107,12 @@ def gravity_turn(sc, tk, kick: float, kick_duration: float = 10.0, substeps: int
     return X[:, :3], X[:, 3:], np.array(TH), np.zeros(len(tk))
 
 
-def _initial_guess(sc, tk):
-    """A dynamically consistent start: the gravity turn whose kick meets the down-range target."""
+def downrange_gravity_turn(sc, tk):
+    """The kick + zero-incidence gravity turn whose kick meets the down-range target Z(t_f).
+
+    Bisection on the kick angle; returns ``r, v, theta, psi`` on the grid ``tk`` (see
+    :func:`gravity_turn`).  It is the optimizer's initial guess and Chapter 2's energy check.
+    """
     lo, hi = np.deg2rad(0.2), np.deg2rad(10.0)
     coarse = np.linspace(tk[0], tk[-1], 41)
     for _ in range(20):   # bisection on the final down-range distance
@@ -169,10 +170,7 @@ def solve_reference(sc, options: ReferenceOptions = ReferenceOptions(), warm: Tr
     PSm = 0.5 * (PS[:, :-1] + PS[:, 1:])
     tm = 0.5 * (tk[:-1] + tk[1:])
     Fm, QAm = fmid(ca.DM(tm).T, Xm, THm, PSm)
-    if TRAP:
-        defects = X[:, 1:] - X[:, :-1] - hstep / 2 * (F[:, :-1] + F[:, 1:])
-    else:
-        defects = X[:, 1:] - X[:, :-1] - hstep / 6 * (F[:, :-1] + 4 * Fm + F[:, 1:])
+    defects = X[:, 1:] - X[:, :-1] - hstep / 6 * (F[:, :-1] + 4 * Fm + F[:, 1:])
 
     g = [ca.vec(defects), X[:, 0] - ca.DM(np.concatenate([r0, v0]) / _XS),
          X[:, -1] - ca.DM(np.concatenate([sc.r_f, sc.v_f]) / _XS)]
@@ -199,7 +197,7 @@ def solve_reference(sc, options: ReferenceOptions = ReferenceOptions(), warm: Tr
     b0 = sc.mission.theta0_max
     for off in (nX, nX + N + 1):                        # eq. 3.34-3.35
         lbw[off], ubw[off] = -b0, b0
-    if FIXPSI or sc.wind.peak_y == 0.0:
+    if sc.wind.peak_y == 0.0:   # symmetric problem: no yaw (the dissertation's no-wind result)
         lbw[nX + N + 1:nX + 2 * (N + 1)] = 0.0
         ubw[nX + N + 1:nX + 2 * (N + 1)] = 0.0
     lbw[-1] = 0.0
@@ -208,17 +206,17 @@ def solve_reference(sc, options: ReferenceOptions = ReferenceOptions(), warm: Tr
         r, v, theta, psi = warm.nodal.r, warm.nodal.v, warm.nodal.theta, warm.nodal.psi
         s_guess = (warm.cost_nodal / _QS) ** 2
     else:
-        r, v, theta, psi = _initial_guess(sc, tk)
+        r, v, theta, psi = downrange_gravity_turn(sc, tk)
         s_guess = (float(np.max(evaluate3(sc, tk, r, v, theta, psi).qalpha)) / _QS) ** 2
     w0 = np.concatenate([(np.hstack([r, v]) / _XS).ravel(), theta, psi, [s_guess]])
 
     # a small penalty on the yaw-command increments: without it psi = 0 is a saddle in cross wind
     # (yawing out and back dumps surplus energy at no load cost) and IPOPT stalls; see Chapter 2
     reg = options.yaw_regularization * ca.sumsqr(PS[:, 1:] - PS[:, :-1]) / (hstep * np.deg2rad(1.0)) ** 2
-    nlp = {"x": w, "f": S + reg if OBJ is None else OBJ(TH, PS, S), "g": ca.vertcat(*g)}
+    nlp = {"x": w, "f": S + reg, "g": ca.vertcat(*g)}
     opts = {"ipopt.tol": options.tol, "ipopt.max_iter": options.max_iter,
             "ipopt.print_level": 5 if verbose else 0, "print_time": False,
-            "ipopt.sb": "yes", **IPOPT_EXTRA}
+            "ipopt.sb": "yes"}
     solver = ca.nlpsol("reference", "ipopt", nlp, opts)
     tic = time.perf_counter()
     sol = solver(x0=w0, lbx=lbw, ubx=ubw, lbg=ca.vertcat(*lbg), ubg=ca.vertcat(*ubg))
