@@ -165,11 +165,11 @@ def assumptions() -> list[Assumption]:
     return [
         Assumption("T_vac (3000 kN of Table 3.1)", f"{v.t_vac/1e3:.0f}", "kN",
                    "Table 3.1's launch thrust read as the vacuum rating (sea level 2696 kN)", "vehicle.t_vac"),
-        Assumption("Isp (vacuum)", f"{v.isp:.0f}", "s", "typical of a kerosene/LOX first stage", "vehicle.isp"),
+        Assumption("Isp (vacuum)", f"{v.isp:.0f}", "s", "calibration with the bucket (Chapter 2); plausible for a sea-level kerosene engine", "vehicle.isp"),
         Assumption("exit area A_e", f"{v.exit_area:.2f}", "m^2", "about 9 nozzles of 0.65 m exit diameter", "vehicle.exit_area"),
         Assumption("reference area S", f"{v.s_ref:.2f}", "m^2", "3.5 m diameter body", "vehicle.s_ref"),
         Assumption("throttle bucket level", f"{tb.level:.2f}", "-",
-                   "calibration: removes the surplus energy of 200 t / 3000 kN (see Chapter 2)", "vehicle.throttle.level"),
+                   "calibration: a zero-incidence ascent then nearly meets Table 3.2 (Chapter 2)", "vehicle.throttle.level"),
         Assumption("bucket down-ramp start", f"{tb.t_down:.0f}", "s", "before the max-Q region", "vehicle.throttle.t_down"),
         Assumption("bucket up-ramp start", f"{tb.t_up:.0f}", "s", "after the max-Q region", "vehicle.throttle.t_up"),
         Assumption("bucket ramp duration", f"{tb.ramp:.0f}", "s", "typical engine throttling rate", "vehicle.throttle.ramp"),

@@ -1,6 +1,7 @@
 """How the reference optimum moves when each assumed scenario value moves (Chapter 2).
 
-Solves the full-space reference problem (lvlib.reference) for wind cases 1 and 4 with each
+Solves the full-space reference problem (lvlib.reference, 60 intervals, at most 200 IPOPT
+iterations) for wind case 1 with each
 scalar assumption of ``lvlib.scenario.assumptions()`` scaled by 1 - d and 1 + d, d in {2 %, 10 %},
 and writes data/sensitivity.json.  Takes a few minutes; the chapter reads the file.
 
@@ -19,7 +20,7 @@ from lvlib.reference import ReferenceOptions, solve_reference
 from lvlib.scenario import assumptions, default_scenario
 
 OUT = Path(__file__).resolve().parents[1] / "data" / "sensitivity.json"
-CASES = (1, 4)
+CASES = (1,)
 STEPS = (-0.10, -0.02, 0.02, 0.10)
 
 
@@ -38,7 +39,7 @@ def get_path(obj, path: str):
 
 
 def main() -> None:
-    opts = ReferenceOptions()
+    opts = ReferenceOptions(n_intervals=60, max_iter=200)
     rows = []
     nominal = {}
     for case in CASES:
