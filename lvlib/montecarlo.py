@@ -43,9 +43,13 @@ class SampleMargins:
         One per sample.
     stable : ndarray of bool (N,)
     worst_grm_db, worst_gm_db, worst_pm_deg : float
-        Largest GRM (closest to 0 dB), smallest GM, smallest PM over all samples [dB, deg].
-        For an unstable sample the margins refer to its nearest stable gain window
-        (negative GM, as in Table 4.2).
+        Largest GRM (closest to 0 dB), smallest GM, smallest PM over the *stable*
+        samples [dB, dB, deg] (``nan`` if none is stable).
+    worst_gm_db_all : float
+        Smallest GM over all samples whose loop has some stable gain window: for an
+        unstable sample it refers to the stable window nearest to unit gain, so it is
+        negative (the reading of Table 4.2's negative worst-case GM).  ``nan`` if no
+        sample has a stable window.
     """
 
     delta: np.ndarray
@@ -54,6 +58,7 @@ class SampleMargins:
     worst_grm_db: float
     worst_gm_db: float
     worst_pm_deg: float
+    worst_gm_db_all: float
 
     @property
     def n_unstable(self) -> int:
@@ -80,13 +85,18 @@ def sample_margins(nominal: PlantParams, controller: control.StateSpace, n: int 
     for row in d:
         G = plant(perturbed_params(nominal, row, ranges))
         ms.append(loop_margins(loop_gain(G, controller)))
+    st = np.array([m.stable for m in ms], dtype=bool)
     grm = np.array([m.grm_db for m in ms])
     gm = np.array([m.gm_db for m in ms])
     pm = np.array([m.pm_deg for m in ms])
-    return SampleMargins(d, tuple(ms), np.array([m.stable for m in ms]),
-                         float(np.nanmax(grm)) if grm.size else np.nan,
-                         float(np.nanmin(gm)) if gm.size else np.nan,
-                         float(np.nanmin(pm)) if pm.size else np.nan)
+
+    def worst(x: np.ndarray, fn) -> float:
+        x = x[np.isfinite(x) | np.isinf(x)]
+        x = x[~np.isnan(x)]
+        return float(fn(x)) if x.size else float("nan")
+
+    return SampleMargins(d, tuple(ms), st, worst(grm[st], np.max), worst(gm[st], np.min),
+                         worst(pm[st], np.min), worst(gm, np.min))
 
 
 @dataclass(frozen=True)
@@ -163,15 +173,18 @@ def grid_margins(nominal: PlantParams, controller: control.StateSpace, delta: np
     For a loop stable at unit gain the stable window is ``(k_lo, k_hi)`` with
     ``k_lo`` the largest critical gain below 1 and ``k_hi`` the smallest above, so no
     eigenvalue classification is needed.  Crossings are located by linear
-    interpolation on the grid (default: 6000 log points on 1e-3..1e3 rad/s) plus the
+    interpolation on the grid (default: 4000 log points on 1e-2..1e3 rad/s) plus the
     exact ``omega = 0`` point; accuracy is about 0.01 dB / 0.1 deg on this plant.
     """
     d = check_delta(delta)
     stable = np.asarray(stable, bool)
-    w = np.logspace(-3, 3, 6000) if omega is None else np.asarray(omega, float)
+    w = np.logspace(-2, 3, 4000) if omega is None else np.asarray(omega, float)
     Ak, Bk, Ck, Dk = feedback_matrices(controller)
     ky = ss_freqresp(Ak, Bk, Ck, np.array([[Dk]]), w)[:, 0, 0]
-    ky0 = ss_freqresp(Ak, Bk, Ck, np.array([[Dk]]), np.array([0.0]))[0, 0, 0]
+    lamk = np.linalg.eigvals(Ak) if Ak.size else np.zeros(0)
+    has_int = bool(lamk.size and np.min(np.abs(lamk)) < 1e-9)
+    ky0 = (np.nan if has_int else
+           ss_freqresp(Ak, Bk, Ck, np.array([[Dk]]), np.array([0.0]))[0, 0, 0])
     N = d.shape[0]
     grm = np.full(N, np.nan)
     gm = np.full(N, np.nan)
@@ -181,6 +194,7 @@ def grid_margins(nominal: PlantParams, controller: control.StateSpace, delta: np
         idx = idx_all[i0:i0 + chunk]
         L = -batch_freqresp(nominal, d[idx], w, ranges) * ky[None, :]
         L0 = (-batch_freqresp(nominal, d[idx], np.array([0.0]), ranges)[:, 0] * ky0).real
+        L0 = np.where(np.isfinite(L0), L0, 0.0)  # integrator: no crossing at omega = 0
         im, re = L.imag, L.real
         sc = np.sign(im[:, :-1]) * np.sign(im[:, 1:]) < 0
         t = im[:, :-1] / (im[:, :-1] - im[:, 1:])

@@ -91,6 +91,12 @@ class LFT:
         """Number of scalar entries of ``Delta``."""
         return len(self.block_param)
 
+    @property
+    def pairs(self) -> tuple[int, ...]:
+        """First indices ``j`` of the repeated pairs ``(j, j+1)`` (the two omega_i copies)."""
+        bp = self.block_param
+        return tuple(j for j in range(len(bp) - 1) if bp[j] == bp[j + 1])
+
 
 def plant_lft(nominal: PlantParams = PlantParams(),
               ranges: cp.UncertaintyRanges = cp.UNCERTAINTY) -> LFT:
@@ -216,87 +222,135 @@ def _certify(Z: np.ndarray, d: np.ndarray, g: np.ndarray) -> float:
     return float(np.sqrt(max(lam, 0.0)))
 
 
-def _dg_fg(theta: np.ndarray, Z: np.ndarray) -> tuple[float, np.ndarray]:
-    """``lambda_max`` of the scaled D-G matrix and its gradient in ``theta = [x, gamma]``.
+def _n_theta(m: int, pairs: tuple[int, ...]) -> int:
+    return 2 * m + 4 * len(pairs)
 
-    ``Zh = E Z E^-1`` with ``E = diag(exp(x/2))`` (so ``D = E^2``), ``Gamma = diag(gamma)``
-    (``G = D^(1/2) Gamma D^(1/2)``) and ``H = Zh^H Zh + j (Gamma Zh - Zh^H Gamma)``; then
-    ``mu <= sqrt(lambda_max(H))`` for every ``theta`` (Fan-Tits-Doyle, real 1x1 blocks).
+
+def _build_TG(theta: np.ndarray, m: int, pairs: tuple[int, ...]):
+    """Scalings from parameters: block-lower-triangular ``T`` and block Hermitian ``G^``."""
+    F = theta.shape[0]
+    npair = len(pairs)
+    x = np.clip(theta[:, :m], -60.0, 60.0)
+    o = m
+    tr, ti = theta[:, o:o + npair], theta[:, o + npair:o + 2 * npair]
+    o += 2 * npair
+    gam = theta[:, o:o + m]
+    o += m
+    gr, gi = theta[:, o:o + npair], theta[:, o + npair:o + 2 * npair]
+    T = np.zeros((F, m, m), complex)
+    idx = np.arange(m)
+    T[:, idx, idx] = np.exp(0.5 * x)
+    Gh = np.zeros((F, m, m), complex)
+    Gh[:, idx, idx] = gam
+    for k, j in enumerate(pairs):
+        T[:, j + 1, j] = tr[:, k] + 1j * ti[:, k]
+        Gh[:, j, j + 1] = gr[:, k] + 1j * gi[:, k]
+        Gh[:, j + 1, j] = gr[:, k] - 1j * gi[:, k]
+    return T, Gh
+
+
+def _dg_fg(theta: np.ndarray, Z: np.ndarray, pairs: tuple[int, ...] = ()
+           ) -> tuple[np.ndarray, np.ndarray]:
+    """D-G bound ``lambda_max`` and its gradient for a stack ``Z`` (F, m, m).
+
+    With ``D = T^H T`` and ``G = T^H G^ T`` (``T`` invertible, block diagonal: positive
+    diagonal for 1x1 real blocks, 2x2 lower triangular for the repeated real scalar
+    pairs ``(j, j+1)`` in ``pairs``; ``G^`` real diagonal / 2x2 Hermitian), the
+    Fan-Tits-Doyle condition ``Z^H D Z + j(G Z - Z^H G) <= beta^2 D`` becomes
+    ``lambda_max(H) <= beta^2`` with ``Zh = T Z T^-1`` and
+    ``H = Zh^H Zh + j (G^ Zh - Zh^H G^)``.  So ``mu <= sqrt(lambda_max(H))`` for *every*
+    parameter vector ``theta``; the gradient is that of the top eigenvalue.
     """
-    m = Z.shape[0]
-    x, gam = np.clip(theta[:m], -60.0, 60.0), theta[m:]
-    e = np.exp(0.5 * x)
-    Zh = (e[:, None] * Z) / e[None, :]
-    ZhH = Zh.conj().T
-    H = ZhH @ Zh + 1j * (gam[:, None] * Zh - ZhH * gam[None, :])
-    H = 0.5 * (H + H.conj().T)
+    F, m, _ = Z.shape
+    T, Gh = _build_TG(theta, m, pairs)
+    Ti = np.linalg.inv(T)
+    Zh = T @ Z @ Ti
+    ZhH = np.conj(np.swapaxes(Zh, 1, 2))
+    H = ZhH @ Zh + 1j * (Gh @ Zh - ZhH @ Gh)
+    H = 0.5 * (H + np.conj(np.swapaxes(H, 1, 2)))
     lam, V = np.linalg.eigh(H)
-    v = V[:, -1]
-    u = Zh @ v
-    uv = u * v.conj()
-    g_gam = -2.0 * uv.imag
-    g_x = (np.abs(u) ** 2 - (v * (ZhH @ u).conj()).real
-           - (uv * gam - v * (ZhH @ (gam * v)).conj()).imag)
-    return float(lam[-1]), np.concatenate([g_x, g_gam])
+    v = V[:, :, -1]
+    mv = lambda A, y: np.einsum("fij,fj->fi", A, y)  # noqa: E731
+    u = mv(Zh, v)
+    r = mv(ZhH, u)
+    q = mv(Gh, v)
+    sq = mv(ZhH, q)
+    a = mv(Ti, u)
+    b = mv(Ti, v)
+    c1 = u.conj() + 1j * q.conj()
+    c2 = r.conj() + 1j * sq.conj()
+    idx = np.arange(m)
+    Qd = 2.0 * (c1 * a - c2 * b)
+    g_x = (Qd * T[:, idx, idx] / 2.0).real
+    g_gam = -2.0 * (v.conj() * u).imag
+    npair = len(pairs)
+    g_tr = np.zeros((F, npair)); g_ti = np.zeros((F, npair))
+    g_gr = np.zeros((F, npair)); g_gi = np.zeros((F, npair))
+    for k, j in enumerate(pairs):
+        Qo = 2.0 * (c1[:, j + 1] * a[:, j] - c2[:, j + 1] * b[:, j])
+        g_tr[:, k] = Qo.real
+        g_ti[:, k] = -Qo.imag
+        t1 = v[:, j].conj() * u[:, j + 1]
+        t2 = v[:, j + 1].conj() * u[:, j]
+        g_gr[:, k] = -2.0 * (t1 + t2).imag
+        g_gi[:, k] = -2.0 * (t1 - t2).real
+    grad = np.concatenate([g_x, g_tr, g_ti, g_gam, g_gr, g_gi], axis=1)
+    return lam[:, -1], grad
 
 
-def dg_upper(Z: np.ndarray, theta0: np.ndarray | None = None,
-             maxiter: int = 150) -> tuple[float, np.ndarray]:
+def _theta_start(Z: np.ndarray, pairs: tuple[int, ...]) -> np.ndarray:
+    """Start: Osborne-balanced diagonal scaling, no G (the complex-mu scaling)."""
+    F, m, _ = Z.shape
+    th = np.zeros((F, _n_theta(m, pairs)))
+    th[:, :m] = 2.0 * np.log(np.array([_balance(Zk) for Zk in Z]))
+    return th
+
+
+def dg_upper(Z: np.ndarray, pairs: tuple[int, ...] = (), theta0: np.ndarray | None = None,
+             iters: int = 150) -> tuple[float, np.ndarray]:
     """Real-mu upper bound of one matrix by minimizing the D-G bound over the scalings.
 
-    Every diagonal entry of the uncertainty is a 1x1 real block.  The scalings are
-    optimized with BFGS (analytic gradient of ``lambda_max``) from the better of
-    ``theta0`` and the Osborne-balanced complex-mu scaling; the returned value is
-    ``sqrt(lambda_max)`` *at the final scalings*, hence a valid upper bound however
-    well the optimizer converged.
+    Parameters
+    ----------
+    Z
+        Square complex matrix (m, m).
+    pairs
+        First indices ``j`` of repeated real scalar 2x2 blocks ``delta I_2`` on
+        ``(j, j+1)``; every other diagonal entry is a 1x1 real block.  ``pairs=()``
+        treats all entries as independent (a valid, larger bound for a repeated
+        structure).
+    theta0
+        Optional warm start.
+    iters
+        BFGS iterations.
 
     Returns
     -------
     bound : float
+        ``sqrt(lambda_max)`` at the final scalings: a valid upper bound whatever the
+        optimizer did.
     theta : ndarray
-        Final scalings (warm start for a nearby frequency).
+        Final scalings.
     """
-    Z = np.ascontiguousarray(Z, dtype=complex)
-    m = Z.shape[0]
-    starts = [np.concatenate([2.0 * np.log(_balance(Z)), np.zeros(m)])]
+    Z = np.ascontiguousarray(np.atleast_2d(Z), dtype=complex)[None]
+    th = _theta_start(Z, pairs)
     if theta0 is not None:
-        starts.append(np.asarray(theta0, float))
-    vals = [_dg_fg(t, Z)[0] for t in starts]
-    th = starts[int(np.argmin(vals))]
-    res = minimize(_dg_fg, th, args=(Z,), jac=True, method="BFGS",
-                   options={"maxiter": maxiter, "gtol": 1e-9})
-    th = res.x if res.fun <= min(vals) else th
-    lam = _dg_fg(th, Z)[0]
-    return float(np.sqrt(max(lam, 0.0))), th
+        t0 = np.asarray(theta0, float).reshape(1, -1)
+        if _dg_fg(t0, Z, pairs)[0][0] < _dg_fg(th, Z, pairs)[0][0]:
+            th = t0
+    ub, th = _batch_bfgs(Z, th, iters, pairs)
+    return float(ub[0]), th[0]
 
 
-def _batch_dg_fg(theta: np.ndarray, Z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Vectorized :func:`_dg_fg` over a stack of matrices ``Z`` (F, m, m)."""
-    F, m, _ = Z.shape
-    x = np.clip(theta[:, :m], -60, 60); gam = theta[:, m:]
-    e = np.exp(0.5*x)
-    Zh = e[:, :, None]*Z/e[:, None, :]
-    ZhH = np.conj(np.swapaxes(Zh, 1, 2))
-    H = ZhH@Zh + 1j*(gam[:, :, None]*Zh - ZhH*gam[:, None, :])
-    H = 0.5*(H + np.conj(np.swapaxes(H, 1, 2)))
-    lam, V = np.linalg.eigh(H)
-    v = V[:, :, -1]
-    u = np.einsum("fij,fj->fi", Zh, v)
-    uv = u*v.conj()
-    g_gam = -2*uv.imag
-    zu = np.einsum("fij,fj->fi", ZhH, u)
-    zgv = np.einsum("fij,fj->fi", ZhH, gam*v)
-    g_x = np.abs(u)**2 - (v*zu.conj()).real - (uv*gam - v*zgv.conj()).imag
-    return lam[:, -1], np.concatenate([g_x, g_gam], axis=1)
-
-def _batch_bfgs(Z: np.ndarray, theta0: np.ndarray, iters: int = 60) -> tuple[np.ndarray, np.ndarray]:
+def _batch_bfgs(Z: np.ndarray, theta0: np.ndarray, iters: int = 60,
+                pairs: tuple[int, ...] = ()) -> tuple[np.ndarray, np.ndarray]:
     """BFGS with Armijo backtracking on every frequency at once (independent problems).
 
     Returns the certified bounds ``sqrt(lambda_max)`` at the final scalings and the scalings.
     """
     F = Z.shape[0]; p = theta0.shape[1]
     th = theta0.copy()
-    f, g = _batch_dg_fg(th, Z)
+    f, g = _dg_fg(th, Z, pairs)
     Hi = np.broadcast_to(np.eye(p), (F, p, p)).copy()
     for it in range(iters):
         d = -np.einsum("fij,fj->fi", Hi, g)
@@ -305,13 +359,13 @@ def _batch_bfgs(Z: np.ndarray, theta0: np.ndarray, iters: int = 60) -> tuple[np.
         if bad.any():
             Hi[bad] = np.eye(p); d[bad] = -g[bad]; gd[bad] = -np.einsum("fi,fi->f", g[bad], g[bad])
         alpha = np.ones(F)
-        fn, gn = _batch_dg_fg(th + d, Z)
+        fn, gn = _dg_fg(th + d, Z, pairs)
         todo = fn > f + 1e-4*alpha*gd
         for _ in range(30):
             if not todo.any(): break
             alpha[todo] *= 0.3
             idx = np.nonzero(todo)[0]
-            f2, g2 = _batch_dg_fg(th[idx] + alpha[idx, None]*d[idx], Z[idx])
+            f2, g2 = _dg_fg(th[idx] + alpha[idx, None]*d[idx], Z[idx], pairs)
             fn[idx] = f2; gn[idx] = g2
             todo[idx] = f2 > f[idx] + 1e-4*alpha[idx]*gd[idx]
         acc = ~todo
@@ -327,11 +381,12 @@ def _batch_bfgs(Z: np.ndarray, theta0: np.ndarray, iters: int = 60) -> tuple[np.
             Hi[upd] = A@Hu@np.swapaxes(A, 1, 2) + rho[:, None, None]*S[:, :, None]*S[:, None, :]
         reset = acc & ~(sy > 1e-12)
         Hi[reset] = np.eye(p)
+    f = _dg_fg(th, Z, pairs)[0]  # re-evaluate at the returned scalings
     return np.sqrt(np.maximum(f, 0)), th
 
 
-def mu_upper(M: control.StateSpace, omega: np.ndarray, iters: int = 60,
-             method: str = "dg", theta0: np.ndarray | None = None,
+def mu_upper(M: control.StateSpace, omega: np.ndarray, pairs: tuple[int, ...] = (),
+             iters: int = 60, method: str = "dg", theta0: np.ndarray | None = None,
              return_scalings: bool = False):
     """Mixed real-mu upper bound of ``M(j w)`` for 14 real 1x1 blocks, per frequency.
 
@@ -341,6 +396,9 @@ def mu_upper(M: control.StateSpace, omega: np.ndarray, iters: int = 60,
         Square closed-loop ``M(s)`` from :func:`closed_loop_lft`.
     omega
         Frequencies [rad/s].
+    pairs
+        Repeated real scalar 2x2 blocks (first indices), e.g. ``LFT.pairs``; ``()``
+        treats every entry as an independent real scalar (still a valid bound).
     iters
         BFGS iterations (``method="dg"``): all frequencies are optimized at once
         (vectorized eigenvalue decompositions), each from the better of its
@@ -369,13 +427,16 @@ def mu_upper(M: control.StateSpace, omega: np.ndarray, iters: int = 60,
     cub = np.array([float(np.linalg.norm((d[:, None] * Z) / d[None, :], 2))
                     for d, Z in zip(dbal, Mw)])
     if method == "dg":
-        th = np.concatenate([2.0 * np.log(dbal), np.zeros((F, m))], axis=1)
+        th = np.zeros((F, _n_theta(m, pairs)))
+        th[:, :m] = 2.0 * np.log(dbal)
         if theta0 is not None:
             t0 = np.asarray(theta0, float)
-            better = _batch_dg_fg(t0, Mw)[0] < _batch_dg_fg(th, Mw)[0]
+            better = _dg_fg(t0, Mw, pairs)[0] < _dg_fg(th, Mw, pairs)[0]
             th[better] = t0[better]
-        ub, th = _batch_bfgs(Mw, th, iters)
+        ub, th = _batch_bfgs(Mw, th, iters, pairs)
     elif method == "ab13md":
+        if pairs:
+            raise ValueError("AB13MD has no repeated real blocks: use pairs=()")
         ub = np.empty(F)
         th = np.zeros((F, 2 * m))
         for k in range(F):
@@ -574,8 +635,12 @@ class MuResult:
 def mu_analysis(nominal: PlantParams, controller: control.StateSpace, n_freq: int = 200,
                 w_min: float = 0.1, w_max: float = 300.0, seed: int = 0,
                 ranges: cp.UncertaintyRanges = cp.UNCERTAINTY,
-                lower: WorstCase | None = None, iters: int = 60) -> MuResult:
+                lower: WorstCase | None = None, iters: int = 60,
+                repeated: bool = True) -> MuResult:
     """Upper bound on a log grid, refined near peaks; lower bound by :func:`worst_case`.
+
+    ``repeated=True`` uses the repeated-scalar structure of the two ``omega_i`` copies
+    (2x2 D and G blocks); ``False`` treats all 14 entries as independent.
 
     Refinement adds points (i) around every lightly damped closed-loop pole, (ii)
     around the worst-case frequency of the lower bound, (iii) around the three
@@ -589,11 +654,12 @@ def mu_analysis(nominal: PlantParams, controller: control.StateSpace, n_freq: in
     """
     lft = plant_lft(nominal, ranges)
     M = closed_loop_lft(lft, controller)
+    pairs = lft.pairs if repeated else ()
     lam = np.linalg.eigvals(np.asarray(M.A))
     if lam.real.max() >= 0:
         raise ValueError("nominal closed loop is unstable: mu-analysis needs a stable M")
     w0 = np.logspace(np.log10(w_min), np.log10(w_max), n_freq)
-    u0, th0 = mu_upper(M, w0, iters=iters, return_scalings=True)
+    u0, th0 = mu_upper(M, w0, pairs, iters=iters, return_scalings=True)
     if lower is None:
         lower = worst_case(nominal, controller, seed=seed, ranges=ranges)
 
@@ -612,7 +678,7 @@ def mu_analysis(nominal: PlantParams, controller: control.StateSpace, n_freq: in
         extra.append(np.linspace(w0[max(i - 1, 0)], w0[min(i + 1, n_freq - 1)], 11))
     we = np.unique(np.concatenate(extra))
     we = we[(we >= w_min) & (we <= w_max)]
-    ue, the = mu_upper(M, we, iters=iters, theta0=warm(we), return_scalings=True)
+    ue, the = mu_upper(M, we, pairs, iters=iters, theta0=warm(we), return_scalings=True)
     w_all = np.concatenate([w0, we])
     u_all = np.concatenate([u0, ue])
     t_all = np.concatenate([th0, the])
@@ -622,7 +688,7 @@ def mu_analysis(nominal: PlantParams, controller: control.StateSpace, n_freq: in
     for _ in range(6):
         ws = (centers[:, None] + h[:, None] * np.linspace(-1, 1, 9)[None, :]).ravel()
         ok = ws > 0
-        us, ths = mu_upper(M, ws[ok], iters=iters, theta0=np.repeat(cth, 9, axis=0)[ok],
+        us, ths = mu_upper(M, ws[ok], pairs, iters=iters, theta0=np.repeat(cth, 9, axis=0)[ok],
                            return_scalings=True)
         w_all = np.concatenate([w_all, ws[ok]])
         u_all = np.concatenate([u_all, us])
