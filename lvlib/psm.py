@@ -41,6 +41,7 @@ _RS = 1e4      # position scaling: 10 km
 _VS = 1e3      # velocity scaling: 1 km/s
 _QS = 1e3      # cost scaling: kPa rad
 _AS = 10.0     # acceleration scaling: 10 m/s^2
+_SMAX = 1.0 - 1e-9
 
 
 @dataclass(frozen=True)
@@ -134,7 +135,9 @@ def build_psm_nlp(sc, n_nodes: int, options: PSMOptions = PSMOptions()):
     _, f0 = rhs3_symbolic(sc, ts, x, 0.0, 0.0)       # f_x and m do not depend on the attitude
     fx, m = f0["fx"], f0["mass"]
     sth = -m * acc[2] / fx
-    th = ca.asin(ca.fmin(ca.fmax(sth, -1.0), 1.0))   # clipped only outside the feasible set
+    # clipped only outside the feasible set (|theta| < pi/2 is a constraint), strictly inside +-1
+    # so that the derivative stays finite (asin'(1) * 0 would be NaN)
+    th = ca.asin(ca.fmin(ca.fmax(sth, -_SMAX), _SMAX))
     ps = ca.atan2(acc[1], acc[0] + g0)
     _, f = rhs3_symbolic(sc, ts, x, th, ps)
     qa2 = qalpha_squared_symbolic(f) / _QS**2
@@ -150,7 +153,7 @@ def build_psm_nlp(sc, n_nodes: int, options: PSMOptions = PSMOptions()):
                       (V[0, :].T - ca.DM(v0)) / _VS, (V[N - 1, :].T - ca.DM(sc.v_f)) / _VS)   # eq. 3.39, 3.41
     tol = options.vdot_tol
     half = np.sin(np.pi / 2 - 1e-3)
-    c_ineq = [S - QA.T,                                      # epigraph of eq. 3.53
+    c_ineq = [S * S - QA.T,                                  # epigraph of eq. 3.53: (Q alpha_T)^2 <= s^2
               (tol - DV.T) / _AS, (tol + DV.T) / _AS,        # eq. 3.33
               half - STH.T, half + STH.T,                    # eq. 3.36: |theta| < pi/2
               AXG.T / _AS]                                   # eq. 3.37: X'' + g > 0 <=> |psi| < pi/2
@@ -201,7 +204,7 @@ def solve_psm(sc, n_nodes: int, options: PSMOptions = PSMOptions(), guess=None,
     fout = ca.Function("out", [nlp["z"]], list(nlp["out"]))
     z0 = np.concatenate([(R0 / _RS).ravel(), [0.0]])
     qa0 = np.asarray(fout(z0)[4]).ravel()
-    z0[-1] = float(np.max(qa0[np.isfinite(qa0)])) if np.any(np.isfinite(qa0)) else 1.0
+    z0[-1] = float(np.sqrt(np.max(qa0[np.isfinite(qa0)]))) if np.any(np.isfinite(qa0)) else 1.0
     problem = NLP(nlp["z"], nlp["f"], c_ineq=nlp["c_ineq"], c_eq=nlp["c_eq"], name="psm")
     sol = problem.solve(z0, nlp["lbz"], nlp["ubz"], options=sqp_options or SQPOptions())
     wall = time.perf_counter() - tic
@@ -212,7 +215,7 @@ def solve_psm(sc, n_nodes: int, options: PSMOptions = PSMOptions(), guess=None,
     guid = Guidance(tk, th, ps, kind=options.interpolation)
     rei = None
     info = {"solver_time": float(sol.wall_time), "status": int(sol.status), "n_jev": int(sol.n_jev),
-            "epigraph_cost": float(np.sqrt(max(sol.z[-1], 0.0)) * _QS)}
+            "epigraph_cost": float(sol.z[-1] * _QS)}
     if options.reintegrate:
         try:
             rei = reintegrate(sc, guid)
