@@ -35,7 +35,61 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["SQPOptions", "SQPResult", "NLP", "solve_nlp"]
+__all__ = ["SQPOptions", "SQPResult", "NLP", "solve_nlp", "single_thread_blas"]
+
+
+class single_thread_blas:
+    """Context manager: run the bundled OpenBLAS libraries single-threaded (Linux; else a no-op).
+
+    SLSQP's subproblems are tiny dense least-squares problems; a multi-threaded BLAS only adds thread
+    synchronisation, which on a loaded 2-core machine made each SLSQP call 3-7 times slower.
+    """
+
+    _libs: list | None = None
+
+    @classmethod
+    def _find(cls):
+        if cls._libs is None:
+            import ctypes
+            import re
+
+            libs = []
+            try:
+                maps = open("/proc/self/maps").read()
+            except OSError:
+                maps = ""
+            for path in sorted(set(re.findall(r"(/\S+openblas\S*\.so[.\d]*)", maps))):
+                try:
+                    h = ctypes.CDLL(path)
+                except OSError:
+                    continue
+                for suffix in ("64_", "", "_64"):
+                    for stem in ("scipy_openblas", "openblas"):
+                        get, set_ = (getattr(h, f"{stem}_get_num_threads{suffix}", None),
+                                     getattr(h, f"{stem}_set_num_threads{suffix}", None))
+                        if get is not None and set_ is not None:
+                            libs.append((get, set_))
+                            break
+                    else:
+                        continue
+                    break
+            cls._libs = libs
+        return cls._libs
+
+    def __enter__(self):
+        self._saved = []
+        for get, set_ in self._find():
+            n = int(get())
+            self._saved.append((set_, n))
+            if n != 1:
+                set_(1)
+        return self
+
+    def __exit__(self, *exc):
+        for set_, n in self._saved:
+            if n != 1:
+                set_(n)
+        return False
 
 
 @dataclass(frozen=True)
@@ -200,7 +254,7 @@ class NLP:
         bounds = None if lbz is None and ubz is None else list(zip(
             [None if not np.isfinite(v) else v for v in lb], [None if not np.isfinite(v) else v for v in ub]))
         tic = time.perf_counter()
-        with warnings.catch_warnings():
+        with warnings.catch_warnings(), single_thread_blas():
             warnings.simplefilter("ignore", RuntimeWarning)
             r = minimize(lambda z: fg(z)[0], z0, jac=lambda z: fg(z)[1], method="SLSQP", bounds=bounds,
                          constraints=cons, options={"ftol": options.ftol, "maxiter": options.maxiter})

@@ -380,18 +380,24 @@ class VMCProblem:
         # its least-infeasible path (the point where the constraint correction linearizes)
         sig = ca.SX.sym("sigma")
         epi = S - qa2                                   # epigraph of eq. 3.32 in squared form
-        # variable scaling: v_j = 1 + s_j w_j with s_j = 1 / (largest constraint sensitivity of
-        # v_j at the initial subspace), so that the NLP Jacobian has O(1) columns; the end nodes,
-        # amplified by D^2, get the smallest s_j
-        jac0 = ca.Function("jac0", [u, p], [ca.jacobian(gvec, u)])
-        J0 = np.asarray(jac0(np.ones(nu), self.initial_subspace().vector()))
-        colmax = np.max(np.abs(J0), axis=0) if nu else np.ones(0)
-        self.u_scale = 1.0 / np.where(np.isfinite(colmax) & (colmax > 1e-8), colmax, 1.0)
+        epi = S - qa2                                   # epigraph of eq. 3.32 in squared form
+        # preconditioned variables: v_free = v_ref + A w, where A whitens the constraint Jacobian at
+        # the start point (A = V Sigma^-1 from its SVD, see precondition()): one unit of w changes
+        # the scaled constraints by O(1).  Plain v is badly scaled (sensitivities 1e3-1e5 per unit
+        # of v, amplified by D^2 near the clustered end nodes) and SLSQP's BFGS then needs 100+
+        # iterations.  v_ref and A are NLP parameters: no recompilation.
         w = ca.SX.sym("w", nu)
-        u_of_w = 1.0 + ca.DM(self.u_scale) * w
+        vref = ca.SX.sym("vref", nu)
+        Amat = ca.SX.sym("A", nu, nu)
+        u_of_w = vref + Amat @ w
         epi_w, g_w = ca.substitute([epi, gvec], [u], [u_of_w])
+        lo, hi = options.v_bounds
+        vbox = ca.vertcat(u_of_w - lo, hi - u_of_w)
         z = ca.vertcat(w, S, sig)
-        self.nlp = NLP(z, S + options.elastic_penalty * sig, c_ineq=[epi_w, g_w + sig], p=p, name=f"vmc{N}")
+        pfull = ca.vertcat(p, vref, ca.vec(Amat))
+        self.nlp = NLP(z, S + options.elastic_penalty * sig, c_ineq=[epi_w, g_w + sig, vbox], p=pfull,
+                       name=f"vmc{N}")
+        self._jac_u = ca.Function("vmc_jac_u", [u, p], [ca.jacobian(gvec, u)])
         X = ca.vertcat(u, p)
         self._cons_fun = ca.Function("vmc_cons", [u, p], [gvec, ca.jacobian(gvec, X)])
         self._path_fun = ca.Function("vmc_path", [u, p], [ca.horzcat(*ra_l).T, theta, psi, qa2, res, v])
@@ -421,12 +427,14 @@ class VMCProblem:
         c, _ = self.constraints(u, sub)
         return float(max(0.0, np.max(-c)))
 
-    def bounds(self):
-        """Bounds of the NLP variables ``[w, S, sigma]`` (``v = 1 + u_scale w``)."""
-        lo, hi = self.options.v_bounds
-        lb = np.concatenate([(lo - 1.0) / self.u_scale, [0.0, 0.0]])
-        ub = np.concatenate([(hi - 1.0) / self.u_scale, [np.inf, np.inf]])
-        return lb, ub
+    def precondition(self, u, sub: Subspace) -> np.ndarray:
+        """``A = V Sigma^-1`` from the SVD of the constraint Jacobian w.r.t. the free v at ``(u, sub)``."""
+        J = np.asarray(self._jac_u(np.asarray(u, float), sub.vector()))
+        if self.nu == 0 or not np.all(np.isfinite(J)):
+            return np.eye(self.nu)
+        _, sv, Vt = np.linalg.svd(J, full_matrices=False)
+        sv = np.maximum(sv, 1e-8 * max(sv[0], 1e-300)) if sv.size else sv
+        return Vt.T / sv[None, :]
 
     def solve(self, sub: Subspace | None = None, u0=None) -> VMCSolution:
         """Optimize the free PCP values in subspace ``sub`` from ``u0`` (default v = 1: the prey itself)."""
@@ -438,10 +446,12 @@ class VMCProblem:
         u0 = np.ones(self.nu) if u0 is None else np.clip(np.asarray(u0, float), lo, hi)
         qa = self.path(u0, sub)["qalpha"]
         S0 = float(np.max((qa / _QS) ** 2)) if np.all(np.isfinite(qa)) else 1.0
-        lb, ub = self.bounds()
-        z0 = np.concatenate([(u0 - 1.0) / self.u_scale, [S0, max(self.violation(u0, sub), 0.0)]])
-        r = self.nlp.solve(z0, lb, ub, p=sub.vector(), options=self.options.sqp)
-        u, S = 1.0 + self.u_scale * r.z[:self.nu], float(r.z[self.nu])
+        A = self.precondition(u0, sub)
+        lb = np.concatenate([np.full(self.nu, -np.inf), [0.0, 0.0]])
+        z0 = np.concatenate([np.zeros(self.nu), [S0, max(self.violation(u0, sub), 0.0)]])
+        pfull = np.concatenate([sub.vector(), u0, A.ravel(order="F")])
+        r = self.nlp.solve(z0, lb, None, p=pfull, options=self.options.sqp)
+        u, S = u0 + A @ r.z[:self.nu], float(r.z[self.nu])
         viol = self.violation(u, sub)
         if not np.isfinite(viol):  # pragma: no cover - defensive
             u, viol = u0, self.violation(u0, sub)

@@ -1,0 +1,179 @@
+"""Sequential VMC: the constraint-correction QP (dissertation eq. 3.44-3.48) and the step 1-4 loop.
+
+Step 1: initial subspace (reference point on the initial-velocity tangent, cubic prey; eq. 3.30-3.31).
+Step 2: VMC optimization in the subspace (:meth:`lvlib.vmc.VMCProblem.solve`); stop if feasible.
+Step 3: constraint correction: the QP
+
+    min 0.5 d^T d   s.t.   c_i + (dc_i/dX_s) d >= 0  (eq. 3.45, c >= 0 convention),   |d_j| <= Delta_j  (eq. 3.46)
+
+over ``X_s = [v_2 .. v_(N-2), x_r, prey]`` (eq. 3.47, corrected to v_2 .. v_(N-2): the others are
+computed), linearized at the current subspace solution; cost ignored; ``X_s <- X_s + d`` (eq. 3.48).
+Step 4: VMC optimization in the new subspace from the corrected v; stop if feasible, else step 3.
+
+Choices that the dissertation leaves open, stated here and in the book:
+
+* the QP is written in the scaled variables of the compiled problem (v through ``w``, the reference point
+  in 10 km, the prey correction in km), so that ``d^T d`` is not a sum of metres and pure numbers;
+* the prey may be corrected through its node values (``VMCOptions(prey='nodes')``, the literal eq. 3.47)
+  or through a few smooth modes ``(1 - tau^2)^2 P_k(tau)`` per axis (``prey='smooth'``, the default);
+  both keep the 12 boundary conditions exactly;
+* move limits: 30 % of the current value (the dissertation's) with floors (``CorrectionOptions``),
+  since the Y prey values start at 0; and a trust-region safeguard: a step that increases the
+  subspace violation is rejected and the limits are halved (the dissertation always accepts);
+* if the linearized constraints are incompatible within the move limits, one slack with an exact
+  penalty relaxes them (the QP then returns the least-infeasible direction).
+The QP is solved by cvxpy (Clarabel), built once with parameters and re-solved each iteration.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .trajectory import TrajectoryResult
+from .vmc import Subspace, VMCOptions, VMCProblem, VMCSolution
+
+__all__ = ["CorrectionOptions", "CorrectionQP", "solve_svmc", "svmc_from_problem"]
+
+
+@dataclass(frozen=True)
+class CorrectionOptions:
+    """Settings of the constraint-correction loop.
+
+    Attributes
+    ----------
+    max_iter : largest number of correction steps (QP + VMC re-solve)
+    move_fraction : move limit as a fraction of the current value (eq. 3.46; the dissertation: 0.3)
+    floor_w : move-limit floor of the scaled PCP variables w (one unit ~ one constraint tolerance)
+    floor_xr : move-limit floor of the reference point [m]
+    floor_c : move-limit floor of the prey-correction variables [m]
+    shrink, grow : trust-region factors after a rejected / accepted step
+    penalty : weight of the QP's elastic slack
+    solver : cvxpy solver name
+    """
+
+    max_iter: int = 30
+    move_fraction: float = 0.3
+    floor_w: float = 3.0
+    floor_xr: float = 1000.0
+    floor_c: float = 500.0
+    shrink: float = 0.5
+    grow: float = 1.5
+    penalty: float = 1e3
+    solver: str = "CLARABEL"
+
+    def __post_init__(self):
+        if self.max_iter < 0:
+            raise ValueError("CorrectionOptions: max_iter must be >= 0")
+        if not (0 < self.move_fraction <= 1):
+            raise ValueError("CorrectionOptions: move_fraction must lie in (0, 1]")
+        if min(self.floor_w, self.floor_xr, self.floor_c) <= 0:
+            raise ValueError("CorrectionOptions: floors must be positive")
+
+
+class CorrectionQP:
+    """The QP of eq. 3.44-3.46 for one :class:`~lvlib.vmc.VMCProblem`, built once (cvxpy parameters)."""
+
+    def __init__(self, prob: VMCProblem, options: CorrectionOptions = CorrectionOptions()):
+        import cvxpy as cp
+
+        self.prob, self.options = prob, options
+        n = prob.nu + 3 + 3 * prob.n_c
+        m = prob.n_cons
+        self.n, self.m = n, m
+        self.d = cp.Variable(n)
+        self.sig = cp.Variable(nonneg=True)
+        self.J = cp.Parameter((m, n))
+        self.c = cp.Parameter(m)
+        self.lim = cp.Parameter(n, nonneg=True)
+        cons = [self.c + self.J @ self.d + self.sig >= 0, cp.abs(self.d) <= self.lim]
+        self.qp = cp.Problem(cp.Minimize(0.5 * cp.sum_squares(self.d) + options.penalty * self.sig), cons)
+
+    def limits(self, u, sub: Subspace, scale: float = 1.0) -> np.ndarray:
+        """Move limits (eq. 3.46) in the QP's scaled variables."""
+        o, p = self.options, self.prob
+        lw = np.full(p.nu, o.floor_w)
+        pv = sub.vector()
+        from .vmc import _CS, _XS
+        lxr = np.maximum(o.move_fraction * np.abs(pv[:3]), o.floor_xr / _XS)
+        lc = np.maximum(o.move_fraction * np.abs(pv[3:]), o.floor_c / _CS)
+        return scale * np.concatenate([lw, lxr, lc])
+
+    def step(self, u, sub: Subspace, scale: float = 1.0):
+        """Solve the QP at ``(u, sub)``; returns ``(u_new, sub_new, info)``."""
+        p = self.prob
+        c, Jup = p.constraints(u, sub)                 # Jacobian w.r.t. [u, p]
+        A = p.precondition(u, sub)                     # whitened v-steps: dv = A dw
+        Jw = Jup.copy()
+        Jw[:, :p.nu] = Jup[:, :p.nu] @ A
+        self.J.value = Jw
+        self.c.value = c
+        self.lim.value = self.limits(u, sub, scale)
+        tic = time.perf_counter()
+        self.qp.solve(solver=self.options.solver)
+        wall = time.perf_counter() - tic
+        if self.d.value is None:
+            raise RuntimeError(f"constraint-correction QP failed: {self.qp.status}")
+        d = np.asarray(self.d.value, float)
+        u_new = np.asarray(u) + A @ d[:p.nu]
+        sub_new = Subspace.from_vector(sub.vector() + d[p.nu:])
+        info = dict(status=self.qp.status, slack=float(self.sig.value), step_norm=float(np.linalg.norm(d)),
+                    qp_time=wall, predicted_violation=float(max(0.0, np.max(-(c + Jw @ d)))))
+        return u_new, sub_new, info
+
+
+def svmc_from_problem(prob: VMCProblem, qp: CorrectionQP | None = None,
+                      options: CorrectionOptions = CorrectionOptions(), subspace: Subspace | None = None,
+                      u0=None) -> TrajectoryResult:
+    """Run the sequential VMC (steps 1-4) on a compiled problem; see :func:`solve_svmc`."""
+    tic = time.perf_counter()
+    qp = CorrectionQP(prob, options) if qp is None else qp
+    sub = prob.initial_subspace() if subspace is None else subspace
+    sol: VMCSolution = prob.solve(sub, u0)                                   # steps 1-2
+    hist = [dict(iter=0, violation=sol.violation, cost=float(np.sqrt(sol.S)) * 1e3, accepted=True,
+                 sqp_iterations=sol.iterations, scale=1.0)]
+    n_it, n_fev, scale = sol.iterations, sol.n_fev, 1.0
+    k = 0
+    while not sol.success and k < options.max_iter:                         # steps 3-4
+        k += 1
+        try:
+            u_new, sub_new, qinfo = qp.step(sol.u, sol.subspace, scale)
+        except (RuntimeError, ValueError) as exc:
+            hist.append(dict(iter=k, violation=sol.violation, cost=float("nan"), accepted=False,
+                             sqp_iterations=0, scale=scale, error=str(exc)))
+            break
+        new = prob.solve(sub_new, u_new)
+        n_it += new.iterations
+        n_fev += new.n_fev
+        accepted = bool(new.success or new.violation < sol.violation)
+        hist.append(dict(iter=k, violation=new.violation, cost=float(np.sqrt(new.S)) * 1e3, accepted=accepted,
+                         sqp_iterations=new.iterations, scale=scale, **qinfo))
+        if accepted:
+            sol = new
+            scale = min(scale * options.grow, 1.0)
+        else:
+            scale *= options.shrink
+    wall = time.perf_counter() - tic
+    msg = ("feasible subspace found after %d correction step(s)" % k) if sol.success else (
+        "no feasible subspace after %d correction step(s): %s" % (k, sol.message))
+    return prob.result(sol, method="svmc", wall_time=wall, iterations=n_it, n_fev=n_fev,
+                       info={"history": hist, "corrections": k}, message=msg)
+
+
+def solve_svmc(sc, N: int = 20, options: VMCOptions = VMCOptions(),
+               correction: CorrectionOptions = CorrectionOptions(), k: float | None = None,
+               subspace: Subspace | None = None) -> TrajectoryResult:
+    """Sequential VMC for scenario ``sc`` with N + 1 LGL nodes.
+
+    Returns a :class:`~lvlib.trajectory.TrajectoryResult` (``method='svmc'``) whose ``info['history']``
+    lists every correction step (violation, cost, accepted, SQP iterations, QP status);
+    ``wall_time`` covers the loop (problem compilation excluded, see ``info['build_time']``).
+    """
+    tic = time.perf_counter()
+    prob = VMCProblem(sc, N, options)
+    build = time.perf_counter() - tic
+    sub = subspace if subspace is not None else (prob.initial_subspace(k) if k is not None else None)
+    res = svmc_from_problem(prob, None, correction, sub)
+    res.info["build_time"] = build
+    return res
