@@ -1,4 +1,4 @@
-"""The two-loop comparison design of section 4.3.5 (Fig. 4.22, eq. 4.34).
+"""The two-loop comparison design of section 4.3.5 (Fig. 4.22, eq. 4.34) and Table 4.2 helpers.
 
 Structure (Fig. 4.22): an inner output-feedback controller ``K_LQG`` pre-stabilizes the plant,
 ``u = K_LQG (v - y)``, giving the stable plant ``G' = G K_LQG / (1 + G K_LQG)`` from ``v`` to
@@ -25,9 +25,11 @@ from dataclasses import dataclass, replace
 import control
 import numpy as np
 
+from lvlib.flexplant import PlantParams, plant
 from lvlib.hinf import HINF_SETTINGS, HinfResult, HinfSettings, TwoDofDesign, _abcd, \
     hinfsyn_bounded, split_controller
-from lvlib.weights import check_weight, control_weight, performance_weight_1
+from lvlib.weights import (check_weight, control_weight, performance_weight_1, weight_set_1,
+                           weight_set_2)
 
 __all__ = [
     "OuterWeights",
@@ -40,6 +42,12 @@ __all__ = [
     "two_loop_closed_loop",
     "design_two_loop",
     "calibrate_outer_weights",
+    "ComparisonDesign",
+    "comparison_designs",
+    "SampledWorst",
+    "sampled_worst",
+    "MuSummary",
+    "mu_summary",
 ]
 
 
@@ -255,3 +263,118 @@ def calibrate_outer_weights(G: control.LTI, K_lqg: control.LTI,
                  options={"maxfev": maxfev, "xatol": 1e-4, "fatol": 1e-7})
     w = replace(start, omega_b=float(np.exp(r.x[0])), omega_u=float(np.exp(r.x[1])))
     return w, float(r.fun)
+
+
+# -- Table 4.2: the compared designs and their sampled / mu robustness ----------------------
+
+@dataclass(frozen=True)
+class ComparisonDesign:
+    """One row of Table 4.2: a label and a 2-DOF controller (inputs ``[r, y]``)."""
+
+    name: str
+    K: control.StateSpace
+
+
+def comparison_designs(params: PlantParams = PlantParams()) -> tuple[ComparisonDesign, ...]:
+    """The designs of Table 4.2 on the nominal plant ``params``, in table order.
+
+    2-DOF H-infinity with weight sets 1 and 2 in the ``"role"`` reading of W_u (the reading
+    decided from the text) and in the ``"reciprocal"`` reading; LQI with PI2
+    (:func:`lvlib.lqg.lqi`, Table 4.2's LQI row); the two-loop design (:func:`design_two_loop`
+    around the set-point LQG's feedback part).
+    """
+    from lvlib import lqg
+    from lvlib.hinf import design_2dof
+
+    G = plant(params)
+    out = [ComparisonDesign(f"H-inf {ws.name}", design_2dof(G, ws).K)
+           for ws in (weight_set_1(reading="role"), weight_set_2(reading="role"),
+                      weight_set_1(reading="reciprocal"), weight_set_2(reading="reciprocal"))]
+    out.append(ComparisonDesign("LQI (PI2)", lqg.lqi(params).controller))
+    K_lqg = -lqg.setpoint_lqg(params).controller[0, 1]
+    out.append(ComparisonDesign("two-loop", design_two_loop(G, K_lqg).design.K))
+    return tuple(out)
+
+
+@dataclass(frozen=True)
+class SampledWorst:
+    """Stability and worst margins over many uniform samples of the Table 4.1 box.
+
+    Attributes
+    ----------
+    n, seed
+        Number of samples and seed of :func:`lvlib.uncertainty.sample_uniform`.
+    n_unstable
+        Unstable closed loops.
+    unstable_freq_range
+        Range of ``|Im|`` of the rightmost pole over the unstable samples (rad/s), or NaN.
+    worst_grm_db, worst_gm_db, worst_pm_deg
+        Worst margins over the *stable* samples (grid margins of
+        :func:`lvlib.montecarlo.grid_margins`, ~0.01 dB / 0.1 deg).
+    """
+
+    n: int
+    seed: int
+    n_unstable: int
+    unstable_freq_range: tuple[float, float]
+    worst_grm_db: float
+    worst_gm_db: float
+    worst_pm_deg: float
+
+
+def sampled_worst(params: PlantParams, K: control.StateSpace, n: int = 10_000,
+                  seed: int = 4, margins: bool = True) -> SampledWorst:
+    """Stability map and (optionally) grid margins of ``n`` seeded samples.
+
+    The margins take ~30 s per 10^4 stable samples here, the stability map ~2 s.
+    """
+    from lvlib import montecarlo as mc
+
+    st = mc.stability_map(params, K, n=n, seed=seed)
+    uns = st.unstable
+    fr = (float(st.freq[uns].min()), float(st.freq[uns].max())) if uns.any() \
+        else (float("nan"), float("nan"))
+    if margins and (~uns).any():
+        gmg = mc.grid_margins(params, K, st.delta, ~uns)
+        w = (float(np.nanmax(gmg.grm_db)), float(np.nanmin(gmg.gm_db)),
+             float(np.nanmin(gmg.pm_deg)))
+    else:
+        w = (float("nan"),) * 3
+    return SampledWorst(n, seed, int(uns.sum()), fr, *w)
+
+
+@dataclass(frozen=True)
+class MuSummary:
+    """Mixed real-mu bounds of one design (:func:`lvlib.mu.mu_analysis`).
+
+    Attributes
+    ----------
+    omega, upper
+        Frequencies (rad/s) and certified upper bound (-).
+    peak_upper, peak_freq
+        Refined peak of the upper bound (-) and its frequency (rad/s).
+    grid_peak
+        Peak on the 200-point base grid alone (-).
+    lower, lower_freq, lower_delta
+        Lower bound 1/scale of the smallest destabilizing real perturbation found (-), the
+        frequency of its imaginary-axis pole (rad/s) and the normalized perturbation.
+    """
+
+    omega: np.ndarray
+    upper: np.ndarray
+    peak_upper: float
+    peak_freq: float
+    grid_peak: float
+    lower: float
+    lower_freq: float
+    lower_delta: np.ndarray
+
+
+def mu_summary(params: PlantParams, K: control.StateSpace, seed: int = 0) -> MuSummary:
+    """Run :func:`lvlib.mu.mu_analysis` (10-20 s per design here) and keep what the book uses."""
+    from lvlib import mu
+
+    r = mu.mu_analysis(params, K, seed=seed)
+    return MuSummary(np.asarray(r.omega), np.asarray(r.upper), float(r.peak_upper),
+                     float(r.peak_freq), float(r.grid_peak), float(r.lower.mu_lower),
+                     float(r.lower.freq), np.asarray(r.lower.delta))
