@@ -59,7 +59,8 @@ from .uncertainty import (NPARAM, PARAM_NAMES, batch_plant_matrices, check_delta
                           relative_ranges, sample_uniform, sample_vertices)
 
 __all__ = ["LFT", "plant_lft", "lft_plant_matrices", "closed_loop_lft", "mu_upper", "dg_upper",
-           "complex_mu_upper", "WorstCase", "worst_case", "MuResult", "mu_analysis"]
+           "complex_mu_upper", "WorstCase", "lower_bound_at", "worst_case", "MuResult",
+           "mu_analysis"]
 
 
 @dataclass(frozen=True)
@@ -263,7 +264,11 @@ def _dg_fg(theta: np.ndarray, Z: np.ndarray, pairs: tuple[int, ...] = ()
     """
     F, m, _ = Z.shape
     T, Gh = _build_TG(theta, m, pairs)
-    Ti = np.linalg.inv(T)
+    idx = np.arange(m)
+    Ti = np.zeros_like(T)  # inverse of the block lower-triangular T, in closed form
+    Ti[:, idx, idx] = 1.0 / T[:, idx, idx]
+    for j in pairs:
+        Ti[:, j + 1, j] = -T[:, j + 1, j] * Ti[:, j, j] * Ti[:, j + 1, j + 1]
     Zh = T @ Z @ Ti
     ZhH = np.conj(np.swapaxes(Zh, 1, 2))
     H = ZhH @ Zh + 1j * (Gh @ Zh - ZhH @ Gh)
@@ -279,7 +284,6 @@ def _dg_fg(theta: np.ndarray, Z: np.ndarray, pairs: tuple[int, ...] = ()
     b = mv(Ti, v)
     c1 = u.conj() + 1j * q.conj()
     c2 = r.conj() + 1j * sq.conj()
-    idx = np.arange(m)
     Qd = 2.0 * (c1 * a - c2 * b)
     g_x = (Qd * T[:, idx, idx] / 2.0).real
     g_gam = -2.0 * (v.conj() * u).imag
@@ -374,11 +378,20 @@ def _batch_bfgs(Z: np.ndarray, theta0: np.ndarray, iters: int = 60,
         th = np.where(acc[:, None], th + s, th)
         f = np.where(acc, fn, f); g = np.where(acc[:, None], gn, g)
         upd = acc & (sy > 1e-12)
-        if upd.any():
-            rho = 1.0/sy[upd]; S = s[upd]; Y = y[upd]; Hu = Hi[upd]
-            I = np.eye(p)[None]
-            A = I - rho[:, None, None]*S[:, :, None]*Y[:, None, :]
-            Hi[upd] = A@Hu@np.swapaxes(A, 1, 2) + rho[:, None, None]*S[:, :, None]*S[:, None, :]
+        if upd.any():  # BFGS inverse-Hessian update, O(p^2) per problem
+            allu = bool(upd.all())
+            rho = 1.0 / sy[upd]
+            S, Y = (s, y) if allu else (s[upd], y[upd])
+            Hu = Hi if allu else Hi[upd]
+            Hy = np.einsum("fij,fj->fi", Hu, Y)
+            yHy = np.einsum("fi,fi->f", Y, Hy)
+            new = Hu - rho[:, None, None] * (S[:, :, None] * Hy[:, None, :]
+                                            + Hy[:, :, None] * S[:, None, :])
+            new += (rho * rho * yHy + rho)[:, None, None] * S[:, :, None] * S[:, None, :]
+            if allu:
+                Hi = new
+            else:
+                Hi[upd] = new
         reset = acc & ~(sy > 1e-12)
         Hi[reset] = np.eye(p)
     f = _dg_fg(th, Z, pairs)[0]  # re-evaluate at the returned scalings
@@ -461,11 +474,11 @@ class WorstCase:
     delta : ndarray (11,)
         Normalized parameters; ``max |delta| = scale``.
     scale : float
-        Box scale at which the closed loop first loses stability along ``delta``.
+        Box scale of the perturbation (1 = the Table 4.1 box).
     freq : float
-        Frequency of the imaginary-axis closed-loop pole [rad/s].
+        Frequency of the imaginary-axis closed-loop pole it produces [rad/s].
     mu_lower : float
-        ``1 / scale``: a lower bound on ``mu(M(j freq))``.
+        ``1 / scale``: a lower bound on ``mu(M(j freq))`` and on ``max_w mu``.
     """
 
     delta: np.ndarray
@@ -484,7 +497,6 @@ def _bisect_scale(nominal, controller, dirs, ranges, smax=3.0, iters=30):
     dirs = np.atleast_2d(dirs)
     hi = np.full(dirs.shape[0], smax)
     lo = np.zeros(dirs.shape[0])
-    # keep only directions unstable at smax (physical bound: keep 1 + r s > 0)
     sa = _cl_eigs(nominal, controller, dirs * smax, ranges).real.max(1)
     ok = sa > 0
     for _ in range(iters):
@@ -496,41 +508,113 @@ def _bisect_scale(nominal, controller, dirs, ranges, smax=3.0, iters=30):
     return np.where(ok, hi, np.inf)
 
 
-def _abscissa_and_grad(nominal, controller, delta, ranges):
-    """Closed-loop spectral abscissa and its gradient w.r.t. the 11 normalized parameters."""
+def _eig_and_grad(nominal, controller, delta, ranges, target=None):
+    """One closed-loop eigenvalue (rightmost, or nearest to ``target``) and its gradient
+    (complex, w.r.t. the 11 normalized parameters) from left/right eigenvectors."""
     A, B, C = batch_plant_matrices(nominal, delta[None], ranges, allow_outside=True)
     Acl = closed_loop_matrices(A[0], B[0], C, controller)
     lam, VL, VR = scipy.linalg.eig(Acl, left=True, right=True)
-    k = int(np.argmax(lam.real))
+    k = int(np.argmax(lam.real)) if target is None else int(np.argmin(np.abs(lam - target)))
     v, u = VR[:, k], VL[:, k]
     den = u.conj() @ v
     p0 = nominal_vector(nominal)
     r = relative_ranges(ranges)
     p = p0 * (1 + r * delta)
-    n = A.shape[1]
-    ida = n - 1
-    grad = np.zeros(NPARAM)
+    ida = A.shape[1] - 1
+    grad = np.zeros(NPARAM, complex)
 
-    def dlam(i, j, val):
+    def dl(i, j, val):
         return (u.conj()[i] * val * v[j]) / den
 
-    grad[0] = dlam(0, 1, r[0] * p0[0]).real
-    grad[1] = dlam(0, ida, r[1] * p0[1]).real
+    grad[0] = dl(0, 1, r[0] * p0[0])
+    grad[1] = dl(0, ida, r[1] * p0[1])
     for i in range(3):
         j = 2 + 2 * i
         w, z = p[5 + i], p[8 + i]
-        grad[2 + i] = dlam(j, ida, r[2 + i] * p0[2 + i]).real
+        grad[2 + i] = dl(j, ida, r[2 + i] * p0[2 + i])
         dw = r[5 + i] * p0[5 + i]
-        grad[5 + i] = (dlam(j, j, -2 * z * dw) + dlam(j, j + 1, -2 * w * dw)).real
+        grad[5 + i] = dl(j, j, -2 * z * dw) + dl(j, j + 1, -2 * w * dw)
         dz = r[8 + i] * p0[8 + i]
-        grad[8 + i] = dlam(j, j, -2 * w * dz).real
-    return float(lam[k].real), grad, float(abs(lam[k].imag))
+        grad[8 + i] = dl(j, j, -2 * w * dz)
+    return complex(lam[k]), grad
+
+
+def lower_bound_at(nominal: PlantParams, controller: control.StateSpace, omega: float,
+                   x0: np.ndarray | None = None, smax: float = 3.0,
+                   ranges: cp.UncertaintyRanges = cp.UNCERTAINTY) -> WorstCase | None:
+    """Smallest real perturbation (found locally) that puts a closed-loop pole at ``j omega``.
+
+    Solves ``min t`` s.t. ``|delta_i| <= t`` and ``lambda(delta) = j omega`` (SLSQP,
+    analytic eigenvalue gradients) for the closed-loop eigenvalue nearest to
+    ``j omega``.  Because ``det(I - M(j omega) Delta) = 0`` exactly when the perturbed
+    closed loop has that pole, ``1 / t`` is a lower bound on ``mu(M(j omega))``.  The
+    result is accepted only if the eigenvalue is verified within ``1e-6 omega``.
+
+    Returns
+    -------
+    WorstCase or None
+        ``None`` if no feasible point was found.
+    """
+    tgt = 1j * float(omega)
+    cache: dict = {}
+
+    def eg(x):
+        key = x[:NPARAM].tobytes()
+        if key not in cache:
+            cache.clear()
+            cache[key] = _eig_and_grad(nominal, controller, x[:NPARAM], ranges, tgt)
+        return cache[key]
+
+    def ceq(x):
+        lam, _ = eg(x)
+        return np.array([lam.real, (lam.imag - omega) / max(omega, 1.0)])
+
+    def ceq_jac(x):
+        _, g = eg(x)
+        return np.hstack([np.vstack([g.real, g.imag / max(omega, 1.0)]), np.zeros((2, 1))])
+
+    E = np.eye(NPARAM)
+    Jin = np.vstack([np.hstack([-E, np.ones((NPARAM, 1))]), np.hstack([E, np.ones((NPARAM, 1))])])
+    cons = [{"type": "eq", "fun": ceq, "jac": ceq_jac},
+            {"type": "ineq", "fun": lambda x: np.concatenate([x[-1] - x[:NPARAM], x[-1] + x[:NPARAM]]),
+             "jac": lambda x: Jin}]
+    if x0 is None:
+        x0 = np.zeros(NPARAM)
+    x0 = np.concatenate([np.asarray(x0, float), [max(np.abs(x0).max(), 0.3)]])
+    bounds = [(-smax, smax)] * NPARAM + [(0.0, smax)]
+    try:
+        res = minimize(lambda x: x[-1], x0, jac=lambda x: np.r_[np.zeros(NPARAM), 1.0],
+                       constraints=cons, bounds=bounds, method="SLSQP",
+                       options={"maxiter": 100, "ftol": 1e-10})
+    except (ValueError, np.linalg.LinAlgError):
+        return None
+    d = res.x[:NPARAM]
+    sc = float(np.abs(d).max())
+    if sc <= 0:
+        return None
+    lam = np.linalg.eigvals(closed_loop_matrices(*_one(nominal, d, ranges), controller))
+    err = np.min(np.abs(lam - tgt))
+    if err > 1e-6 * max(omega, 1.0):
+        return None
+    return WorstCase(d, sc, float(omega), 1.0 / sc)
+
+
+def _one(nominal, d, ranges):
+    A, B, C = batch_plant_matrices(nominal, d[None], ranges, allow_outside=True)
+    return A[0], B[0], C
 
 
 def worst_case(nominal: PlantParams, controller: control.StateSpace, seed: int = 0,
-               n_random: int = 512, n_local: int = 4, smax: float = 3.0,
-               ranges: cp.UncertaintyRanges = cp.UNCERTAINTY) -> WorstCase:
-    """Smallest destabilizing real perturbation found by search (a mu lower bound).
+               candidate_freqs: tuple[float, ...] = (), n_random: int = 512,
+               smax: float = 3.0, ranges: cp.UncertaintyRanges = cp.UNCERTAINTY,
+               return_points: bool = False):
+    """Smallest destabilizing real perturbation found by search: a mu lower bound.
+
+    Stages: (1) all 2048 vertices and ``n_random`` seeded random directions, the most
+    destabilizing 64 bisected on the box scale (vectorized eigenvalues); (2) at the
+    crossing frequency of the best of them and at each ``candidate_freqs`` (e.g. peaks
+    of the upper bound), :func:`lower_bound_at` from several starts; (3) a local
+    search over the frequency around the best point.
 
     Parameters
     ----------
@@ -538,23 +622,22 @@ def worst_case(nominal: PlantParams, controller: control.StateSpace, seed: int =
         Plant family and 2-DOF (or feedback) controller.
     seed
         Seed of the random directions.
-    n_random
-        Random directions (plus all 2048 vertices) screened by vectorized bisection.
-    n_local
-        Best candidates refined by local optimization.
+    candidate_freqs
+        Extra frequencies [rad/s] to try.
     smax
-        Largest box scale searched (1 = Table 4.1 box); it must keep the bending
-        frequencies and damping ratios positive (``smax * 0.3 < 1``).
+        Largest box scale searched; must keep frequencies and damping positive.
+    return_points
+        Also return every verified boundary point (for plotting).
 
     Returns
     -------
-    WorstCase
-        ``scale = inf`` and ``mu_lower = 0`` if nothing destabilizes up to ``smax``.
+    WorstCase (and tuple of WorstCase if ``return_points``)
+        ``scale = inf``, ``mu_lower = 0`` if nothing destabilizes up to ``smax``.
 
     Raises
     ------
     ValueError
-        If the nominal closed loop is unstable or ``smax`` makes parameters unphysical.
+        Unstable nominal closed loop, or ``smax`` too large.
     """
     r = relative_ranges(ranges)
     if smax * r[5:].max() >= 1.0:
@@ -563,42 +646,44 @@ def worst_case(nominal: PlantParams, controller: control.StateSpace, seed: int =
         raise ValueError("nominal closed loop is unstable: mu lower bound is meaningless")
     dirs = np.vstack([sample_vertices(), sample_uniform(n_random, seed)])
     dirs = dirs / np.abs(dirs).max(1, keepdims=True)
-    # coarse screen: spectral abscissa at a few scales, keep best directions
     sa = _cl_eigs(nominal, controller, dirs * min(1.0, smax), ranges).real.max(1)
     order = np.argsort(-sa)[:64]
     scales = _bisect_scale(nominal, controller, dirs[order], ranges, smax, iters=25)
-    best = np.argsort(scales)[:n_local]
-    cands = [(scales[i], dirs[order][i]) for i in best if np.isfinite(scales[i])]
-    if not cands:
-        return WorstCase(np.zeros(NPARAM), np.inf, np.nan, 0.0)
-    best_s, best_d = np.inf, None
-    for s0, d0 in cands:
-        s, dvec = float(s0), d0 * s0
-        for _ in range(12):
-            # maximize the spectral abscissa over the box of scale s*(1 - eps)
-            sc = s * (1 - 2e-3)
-
-            def f(x):
-                a, g, _ = _abscissa_and_grad(nominal, controller, x, ranges)
-                return -a, -g
-
-            x0 = np.clip(dvec * (sc / max(np.abs(dvec).max(), 1e-12)), -sc, sc)
-            res = minimize(f, x0, jac=True, method="L-BFGS-B", bounds=[(-sc, sc)] * NPARAM,
-                           options={"maxiter": 60})
-            if -res.fun <= 0:
-                break
-            dirn = res.x / np.abs(res.x).max()
-            s_new = float(_bisect_scale(nominal, controller, dirn, ranges,
-                                        np.abs(res.x).max(), iters=40)[0])
-            if not np.isfinite(s_new) or s_new >= s * (1 - 1e-4):
-                s, dvec = min(s, s_new), dirn * min(s, s_new)
-                break
-            s, dvec = s_new, dirn * s_new
-        if s < best_s:
-            best_s, best_d = s, dvec
-    lam = _cl_eigs(nominal, controller, best_d[None] * (1 + 1e-9), ranges)[0]
-    freq = float(abs(lam[np.argmax(lam.real)].imag))
-    return WorstCase(best_d, float(best_s), freq, float(1.0 / best_s))
+    points: list[WorstCase] = []
+    starts: list[np.ndarray] = [np.zeros(NPARAM)]
+    freqs = list(candidate_freqs)
+    if np.isfinite(scales).any():
+        i = int(np.argmin(scales))
+        dv = dirs[order][i] * scales[i]
+        lam = _cl_eigs(nominal, controller, dv[None] * (1 + 1e-6), ranges)[0]
+        fv = float(abs(lam[np.argmax(lam.real)].imag))
+        points.append(WorstCase(dv, float(scales[i]), fv, float(1 / scales[i])))
+        starts.append(dv)
+        freqs.append(fv)
+    for f in freqs:
+        if not (f > 0):
+            continue
+        for x0 in list(starts) + [p.delta for p in points]:
+            wc = lower_bound_at(nominal, controller, f, x0, smax, ranges)
+            if wc is not None:
+                points.append(wc)
+    if not points:
+        out = WorstCase(np.zeros(NPARAM), np.inf, np.nan, 0.0)
+        return (out, ()) if return_points else out
+    # (3) local search in frequency around the best point (warm-started)
+    best = min(points, key=lambda p: p.scale)
+    h = 0.01 * best.freq
+    for _ in range(8):
+        improved = False
+        for f in (best.freq - h, best.freq + h):
+            wc = lower_bound_at(nominal, controller, f, best.delta, smax, ranges)
+            if wc is not None:
+                points.append(wc)
+                if wc.scale < best.scale:
+                    best, improved = wc, True
+        if not improved:
+            h *= 0.4
+    return (best, tuple(points)) if return_points else best
 
 
 @dataclass(frozen=True)
@@ -610,16 +695,18 @@ class MuResult:
     omega : ndarray
         All frequencies evaluated (grid plus refinement), sorted [rad/s].
     upper : ndarray
-        Certified upper bound at ``omega`` [-].
+        Upper bound at ``omega`` [-].
     grid_peak, grid_peak_freq : float
         Largest upper bound on the base grid alone and its frequency.
     peak_upper, peak_freq : float
         Largest upper bound after refinement and its frequency [rad/s].
     lower : WorstCase
-        Lower bound from the worst-case search (a single frequency).
+        Best lower bound (``lower.mu_lower`` at ``lower.freq``).
+    lower_points : tuple of WorstCase
+        All verified boundary points (each a lower bound at its frequency).
     robustly_stable : bool
-        ``peak_upper < 1`` (sufficient); False says only that stability is not proven
-        unless ``lower.mu_lower >= 1`` (then it is disproved).
+        ``peak_upper < 1`` (sufficient).  If False, stability over the box is
+        disproved only when ``lower.mu_lower >= 1``.
     """
 
     omega: np.ndarray
@@ -629,23 +716,23 @@ class MuResult:
     peak_upper: float
     peak_freq: float
     lower: WorstCase
+    lower_points: tuple
     robustly_stable: bool
 
 
 def mu_analysis(nominal: PlantParams, controller: control.StateSpace, n_freq: int = 200,
                 w_min: float = 0.1, w_max: float = 300.0, seed: int = 0,
-                ranges: cp.UncertaintyRanges = cp.UNCERTAINTY,
-                lower: WorstCase | None = None, iters: int = 60,
-                repeated: bool = True) -> MuResult:
-    """Upper bound on a log grid, refined near peaks; lower bound by :func:`worst_case`.
+                ranges: cp.UncertaintyRanges = cp.UNCERTAINTY, iters: int = 60,
+                repeated: bool = True, with_lower: bool = True) -> MuResult:
+    """Upper bound on a log grid refined near peaks; lower bound by :func:`worst_case`.
 
     ``repeated=True`` uses the repeated-scalar structure of the two ``omega_i`` copies
     (2x2 D and G blocks); ``False`` treats all 14 entries as independent.
 
-    Refinement adds points (i) around every lightly damped closed-loop pole, (ii)
-    around the worst-case frequency of the lower bound, (iii) around the three
-    highest grid points, then zooms in (six rounds of shrinking 9-point stencils)
-    around the three highest points found.
+    Refinement adds points (i) around every lightly damped closed-loop pole and (ii)
+    around the three highest grid points, then zooms in (five rounds of shrinking
+    9-point stencils) around the three highest points found; finally (iii) around the
+    frequency of the lower bound.
 
     Raises
     ------
@@ -660,50 +747,60 @@ def mu_analysis(nominal: PlantParams, controller: control.StateSpace, n_freq: in
         raise ValueError("nominal closed loop is unstable: mu-analysis needs a stable M")
     w0 = np.logspace(np.log10(w_min), np.log10(w_max), n_freq)
     u0, th0 = mu_upper(M, w0, pairs, iters=iters, return_scalings=True)
-    if lower is None:
-        lower = worst_case(nominal, controller, seed=seed, ranges=ranges)
+    W, U, TH = [w0], [u0], [th0]
 
-    def warm(ws: np.ndarray) -> np.ndarray:
-        j = np.clip(np.searchsorted(w0, ws), 0, n_freq - 1)
-        return th0[j]
+    def add(ws: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        ws = ws[(ws >= w_min) & (ws <= w_max)]
+        wa = np.concatenate(W)
+        j = np.argmin(np.abs(np.log(wa)[None, :] - np.log(ws)[:, None]), axis=1)
+        us, ths = mu_upper(M, ws, pairs, iters=iters, theta0=np.concatenate(TH)[j],
+                           return_scalings=True)
+        W.append(ws); U.append(us); TH.append(ths)
+        return ws, us
 
     extra = []
     for p in lam:
         wp, sg = abs(p.imag), abs(p.real)
         if w_min < wp < w_max and sg < 0.2 * wp:
-            extra.append(wp + max(sg, 1e-3 * wp) * np.linspace(-6, 6, 13))
-    if np.isfinite(lower.freq) and w_min < lower.freq < w_max:
-        extra.append(lower.freq * (1 + np.linspace(-0.01, 0.01, 21)))
+            extra.append(wp + max(sg, 1e-3 * wp) * np.linspace(-4, 4, 9))
     for i in np.argsort(-u0)[:3]:
         extra.append(np.linspace(w0[max(i - 1, 0)], w0[min(i + 1, n_freq - 1)], 11))
-    we = np.unique(np.concatenate(extra))
-    we = we[(we >= w_min) & (we <= w_max)]
-    ue, the = mu_upper(M, we, pairs, iters=iters, theta0=warm(we), return_scalings=True)
-    w_all = np.concatenate([w0, we])
-    u_all = np.concatenate([u0, ue])
-    t_all = np.concatenate([th0, the])
-    centers = w_all[np.argsort(-u_all)[:3]]
-    cth = t_all[np.argsort(-u_all)[:3]]
-    h = 0.003 * centers
-    for _ in range(6):
-        ws = (centers[:, None] + h[:, None] * np.linspace(-1, 1, 9)[None, :]).ravel()
-        ok = ws > 0
-        us, ths = mu_upper(M, ws[ok], pairs, iters=iters, theta0=np.repeat(cth, 9, axis=0)[ok],
-                           return_scalings=True)
-        w_all = np.concatenate([w_all, ws[ok]])
-        u_all = np.concatenate([u_all, us])
-        t_all = np.concatenate([t_all, ths])
-        ub = np.full(ws.size, -np.inf)
-        ub[ok] = us
-        tb = np.zeros((ws.size, t_all.shape[1]))
-        tb[ok] = ths
-        k = ub.reshape(3, 9).argmax(1)
-        centers = ws.reshape(3, 9)[np.arange(3), k]
-        cth = tb.reshape(3, 9, -1)[np.arange(3), k]
-        h = h * 0.3
+    add(np.unique(np.concatenate(extra)))
+
+    def zoom(centers: np.ndarray, rounds: int = 5) -> None:
+        h = 0.003 * centers
+        for _ in range(rounds):
+            ws = (centers[:, None] + h[:, None] * np.linspace(-1, 1, 9)[None, :]).ravel()
+            ws = np.clip(ws, w_min, w_max)
+            _, us = add(ws)
+            if us.size != ws.size:
+                break
+            k = us.reshape(-1, 9).argmax(1)
+            centers = ws.reshape(-1, 9)[np.arange(centers.size), k]
+            h = h * 0.3
+
+    wa, ua = np.concatenate(W), np.concatenate(U)
+    zoom(wa[np.argsort(-ua)[:3]])
+    points: tuple = ()
+    if with_lower:
+        wa, ua = np.concatenate(W), np.concatenate(U)
+        cand = []
+        for k in np.argsort(-ua):
+            if all(abs(np.log(wa[k] / c)) > 0.02 for c in cand):
+                cand.append(float(wa[k]))
+            if len(cand) == 3:
+                break
+        lower, points = worst_case(nominal, controller, seed=seed, candidate_freqs=tuple(cand),
+                                   ranges=ranges, return_points=True)
+        if np.isfinite(lower.freq):
+            add(lower.freq * (1 + np.linspace(-0.002, 0.002, 9)))
+            add(np.array([lower.freq]))
+    else:
+        lower = WorstCase(np.zeros(NPARAM), np.nan, np.nan, np.nan)
+    w_all, u_all = np.concatenate(W), np.concatenate(U)
     o = np.argsort(w_all)
     w_all, u_all = w_all[o], u_all[o]
     k = int(np.argmax(u_all))
     k0 = int(np.argmax(u0))
     return MuResult(w_all, u_all, float(u0[k0]), float(w0[k0]), float(u_all[k]),
-                    float(w_all[k]), lower, bool(u_all[k] < 1.0))
+                    float(w_all[k]), lower, points, bool(u_all[k] < 1.0))

@@ -1,0 +1,107 @@
+"""Plant (eq. 4.1-4.8) and Table 4.1 uncertainty."""
+import control
+import numpy as np
+import pytest
+
+from lvlib import control_params as cp
+from lvlib import flexplant as fp
+from lvlib import uncertainty as un
+
+P = fp.PlantParams()
+
+
+def test_state_order_and_poles():
+    G = fp.plant(P)
+    assert G.nstates == 10 and list(fp.STATE_NAMES)[0] == "theta_dot"
+    assert fp.STATE_NAMES[9] == "delta"
+    lam = np.linalg.eigvals(G.A)
+    # rigid body +-sqrt(mu_alpha), eq. (4.2)
+    assert np.min(np.abs(lam - np.sqrt(P.mu_alpha))) < 1e-9
+    assert np.min(np.abs(lam + np.sqrt(P.mu_alpha))) < 1e-9
+    for w, z in zip(P.omega + (P.omega_act,), P.zeta + (P.zeta_act,)):
+        pole = -z * w + 1j * w * np.sqrt(1 - z * z)
+        assert np.min(np.abs(lam - pole)) < 1e-8 * w
+
+
+def test_transfer_function_matches_state_space():
+    w = np.logspace(-1, 3, 40)
+    for act in (True, False):
+        G = fp.plant(P, actuator=act)
+        g_ss = np.array([G(1j * x) for x in w]).ravel()
+        np.testing.assert_allclose(fp.freqresp(P, w, actuator=act), g_ss, rtol=1e-9)
+    Gr = fp.rigid_plant(P, actuator=False)
+    np.testing.assert_allclose(np.array([Gr(1j * x) for x in w]).ravel(),
+                               P.mu_c / (-(w ** 2) - P.mu_alpha), rtol=1e-12)
+
+
+@pytest.mark.parametrize("kw", [dict(zeta=(0.01, -0.01, 0.01)), dict(zeta_act=0.0),
+                                dict(mu_alpha=-1.0), dict(omega=(30.0, 0.0, 1.0)),
+                                dict(K=(1.0, 2.0)), dict(mu_c=float("nan"))])
+def test_bad_plant_params(kw):
+    with pytest.raises(ValueError):
+        P.replace(**kw)
+
+
+def test_perturbed_params_and_box():
+    d = np.zeros(11)
+    d[un.PARAM_NAMES.index("omega1")] = 1.0
+    d[un.PARAM_NAMES.index("zeta3")] = -1.0
+    d[un.PARAM_NAMES.index("mu_c")] = 0.5
+    q = un.perturbed_params(P, d)
+    assert q.omega[0] == pytest.approx(1.25 * P.omega[0])
+    assert q.zeta[2] == pytest.approx(0.7 * P.zeta[2])
+    assert q.mu_c == pytest.approx(1.05 * P.mu_c)
+    assert q.omega_act == P.omega_act
+    for bad in (np.full(11, 1.01), np.zeros(10), np.full(11, np.nan)):
+        with pytest.raises(ValueError):
+            un.perturbed_params(P, bad)
+    with pytest.raises(ValueError):
+        un.check_delta(np.full((3, 11), -1.5))
+
+
+def test_sampling_seeded():
+    a, b = un.sample_uniform(20, 7), un.sample_uniform(20, 7)
+    np.testing.assert_array_equal(a, b)
+    assert np.abs(a).max() <= 1
+    v = un.sample_vertices()
+    assert v.shape == (2048, 11) and np.all(np.abs(v) == 1)
+    assert len({tuple(r) for r in v}) == 2048
+    with pytest.raises(ValueError):
+        un.sample_vertices(5)
+
+
+def test_batch_matrices_and_freqresp_match_single():
+    d = np.vstack([un.sample_uniform(6, 1), un.sample_vertices(2, seed=3)])
+    A, B, C = un.batch_plant_matrices(P, d)
+    w = np.logspace(0, 2.5, 30)
+    g = un.batch_freqresp(P, d, w)
+    for k, row in enumerate(d):
+        q = un.perturbed_params(P, row)
+        Ak, Bk, Ck, _ = fp.plant_matrices(q)
+        np.testing.assert_array_equal(A[k], Ak)
+        np.testing.assert_array_equal(B[k], Bk)
+        np.testing.assert_allclose(g[k], fp.freqresp(q, w), rtol=1e-12)
+    A2, B2, _ = un.batch_plant_matrices(P, d, actuator=False)
+    Ak, Bk, _, _ = fp.plant_matrices(un.perturbed_params(P, d[0]), actuator=False)
+    np.testing.assert_array_equal(A2[0], Ak)
+    np.testing.assert_array_equal(B2[0], Bk)
+
+
+def test_closed_loop_eigvals_match_python_control():
+    K = control.ss(control.tf([-2.0, -1.0], [0.05, 1.0]))  # u = K y (positive convention)
+    ctrl = control.ss(np.asarray(K.A), np.hstack([np.zeros((1, 1)), np.asarray(K.B)]),
+                      np.asarray(K.C), np.hstack([np.zeros((1, 1)), np.asarray(K.D)]))
+    d = un.sample_uniform(3, 5)
+    ev = un.closed_loop_eigvals(P, d, ctrl)
+    for k, row in enumerate(d):
+        G = fp.plant(un.perturbed_params(P, row))
+        cl = control.feedback(G, K, sign=+1)
+        ref = np.sort_complex(np.linalg.eigvals(cl.A))
+        np.testing.assert_allclose(np.sort_complex(ev[k]), ref, rtol=1e-8, atol=1e-8)
+
+
+def test_provenance_table_complete():
+    names = [r[0] for r in cp.PROVENANCE]
+    for n in ("mu_alpha", "mu_c", "K1", "omega1", "zeta1", "omega_act", "zeta_act", "dK"):
+        assert n in names
+    assert all(len(r) == 4 and r[3] for r in cp.PROVENANCE)

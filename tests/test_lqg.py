@@ -1,0 +1,64 @@
+"""Set-point LQG (eq. 4.9-4.13) and LQI (eq. 4.14-4.20)."""
+import control
+import numpy as np
+import pytest
+
+from lvlib import control_params as cp
+from lvlib import flexplant as fp
+from lvlib import lqg
+from lvlib.margins import loop_gain, loop_margins
+
+P = fp.PlantParams()
+G = fp.plant(P)
+DESIGNS = {
+    "set-point LQG": lqg.setpoint_lqg(P),
+    "LQI PI1": lqg.lqi(P, cp.LQI_PI1_WEIGHTS),
+    "LQI PI2": lqg.lqi(P, cp.LQI_PI2_WEIGHTS),
+}
+
+
+@pytest.mark.parametrize("name", list(DESIGNS))
+def test_closed_loop_stable_unit_dc_gain(name):
+    d = DESIGNS[name]
+    assert d.name == name
+    assert d.controller.ninputs == 2 and d.controller.noutputs == 1
+    cl = lqg.closed_loop(G, d.controller)
+    assert np.linalg.eigvals(cl.A).real.max() < 0
+    assert control.dcgain(cl[0, 0]) == pytest.approx(1.0, abs=1e-8)
+
+
+@pytest.mark.parametrize("name", list(DESIGNS))
+def test_nominal_margins_reproduce_calibration(name):
+    m = loop_margins(loop_gain(G, DESIGNS[name].controller))
+    grm, pm = cp.DISSERTATION_TEXT_MARGINS[name]
+    assert m.stable
+    assert m.grm_db == pytest.approx(grm, abs=0.05)
+    assert m.pm_deg == pytest.approx(pm, abs=0.3)
+    meets = m.grm_db <= cp.SPEC.grm_max_db and m.pm_deg >= cp.SPEC.pm_min_deg
+    assert meets == (name != "LQI PI1")  # the dissertation's PI1 design misses the spec
+
+
+def test_lqi_has_integrator_and_lqg_feedforward():
+    lam = np.linalg.eigvals(DESIGNS["LQI PI2"].controller.A)
+    assert np.min(np.abs(lam)) < 1e-12
+    d = DESIGNS["set-point LQG"]
+    A, B, C, _ = fp.plant_matrices(P)
+    assert d.N == pytest.approx(-1.0 / (C @ np.linalg.solve(A - B @ d.K, B))[0, 0])  # eq. 4.11
+
+
+def test_split_2dof():
+    Kr, Ky = lqg.split_2dof(DESIGNS["LQI PI2"].controller)
+    assert Kr.ninputs == 1 and Ky.ninputs == 1
+    with pytest.raises(ValueError):
+        lqg.split_2dof(Ky)
+
+
+def test_bad_weights():
+    with pytest.raises(ValueError):
+        lqg.setpoint_lqg(P, cp.LQGWeights(q_theta=-1.0, q_rate=0.0, w_proc=1.0, w_rigid=0.0))
+    with pytest.raises(ValueError):
+        lqg.lqi(P, cp.LQIWeights(p1=0.0, p2=1.0, w_proc=1.0, w_rigid=0.0))
+    with pytest.raises(ValueError):
+        lqg.lqi(P, cp.LQIWeights(p1=1.0, p2=1.0, w_proc=1.0, w_rigid=0.0, v_meas=0.0))
+    with pytest.raises(ValueError):
+        lqg.lqr_gain(np.eye(2), np.eye(2), -np.eye(2), np.eye(2))

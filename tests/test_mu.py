@@ -1,0 +1,76 @@
+"""M-Delta LFT and mu bounds."""
+import control
+import numpy as np
+import pytest
+import slycot
+
+from lvlib import control_params as cp
+from lvlib import flexplant as fp
+from lvlib import lqg, mu
+from lvlib import uncertainty as un
+from lvlib.margins import ss_freqresp
+
+P = fp.PlantParams()
+LFT = mu.plant_lft(P)
+D = lqg.lqi(P, cp.LQI_PI2_WEIGHTS)
+
+
+def test_lft_reproduces_perturbed_plant():
+    assert LFT.nblock == 14 and LFT.pairs == (4, 8, 12)
+    d = np.vstack([un.sample_uniform(8, 0), un.sample_vertices(4, seed=1), np.zeros(11)])
+    A1, B1, _ = mu.lft_plant_matrices(LFT, d)
+    A2, B2, _ = un.batch_plant_matrices(P, d)
+    np.testing.assert_allclose(A1, A2, rtol=0, atol=1e-12 * np.abs(A2).max())
+    np.testing.assert_array_equal(B1, B2)
+
+
+def test_closed_loop_lft_poles_are_perturbed_poles():
+    M = mu.closed_loop_lft(LFT, D.controller)
+    row = un.sample_uniform(1, 9)[0]
+    Dl = np.diag(row[list(LFT.block_param)])
+    Acl = M.A + M.B @ Dl @ np.linalg.solve(np.eye(14) - M.D @ Dl, M.C)
+    ref = un.closed_loop_eigvals(P, row[None], D.controller)[0]
+    np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(Acl)), np.sort_complex(ref),
+                               rtol=1e-7, atol=1e-7)
+
+
+def test_dg_bound_exact_on_diagonal_and_certified():
+    Z = np.diag([0.5, -2.0, 1.0 + 0j])
+    ub, _ = mu.dg_upper(Z)
+    assert 2.0 - 1e-9 <= ub <= 2.0 + 1e-3
+    # a purely imaginary scalar has real mu 0 (no real delta makes 1 - z delta = 0)
+    assert mu.dg_upper(np.array([[3.0j]]), iters=200)[0] < 0.05
+    rng = np.random.default_rng(2)
+    Zr = rng.normal(size=(4, 4)) + 1j * rng.normal(size=(4, 4))
+    ub, th = mu.dg_upper(Zr, pairs=(1,), iters=200)
+    T, Gh = mu._build_TG(th[None], 4, (1,))
+    Dm = T[0].conj().T @ T[0]
+    Gm = T[0].conj().T @ Gh[0] @ T[0]
+    lmi = Zr.conj().T @ Dm @ Zr + 1j * (Gm @ Zr - Zr.conj().T @ Gm) - (ub ** 2) * Dm
+    assert np.linalg.eigvalsh(0.5 * (lmi + lmi.conj().T)).max() <= 1e-8 * ub ** 2
+    # independent blocks: compare with SLICOT AB13MD
+    ub_ind, _ = mu.dg_upper(Zr, iters=300)
+    ref = slycot.ab13md(Zr, np.ones(4, dtype=np.int64), np.ones(4, dtype=np.int64))[0]
+    assert ub_ind == pytest.approx(ref, rel=0.03)
+    assert ub <= ub_ind * (1 + 1e-3)  # repeated structure: smaller set, smaller bound
+
+
+def test_lower_bound_is_a_boundary_point_below_upper_bound():
+    wc = mu.lower_bound_at(P, D.controller, 32.0)
+    assert wc is not None
+    lam = un.closed_loop_eigvals(P, wc.delta[None], D.controller, allow_outside=True)[0]
+    assert np.min(np.abs(lam - 32.0j)) < 1e-5
+    M = mu.closed_loop_lft(LFT, D.controller)
+    Z = ss_freqresp(M.A, M.B, M.C, M.D, np.array([32.0]))[0]
+    Dl = np.diag(wc.delta[list(LFT.block_param)])
+    assert np.linalg.svd(np.eye(14) - Z @ Dl, compute_uv=False)[-1] < 1e-6
+    ub = mu.mu_upper(M, np.array([32.0]), LFT.pairs, iters=200)[0]
+    assert ub >= wc.mu_lower * (1 - 1e-6)
+
+
+def test_mu_rejects_unstable_nominal_loop():
+    zero = control.ss([], [], [], [[0.0, 0.0]])
+    with pytest.raises(ValueError):
+        mu.mu_analysis(P, zero, n_freq=5)
+    with pytest.raises(ValueError):
+        mu.worst_case(P, D.controller, smax=5.0)
