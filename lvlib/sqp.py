@@ -152,9 +152,11 @@ class NLP:
     c_eq : expression(s) required ``= 0``, or None
     p : parameter vector (SX/MX symbol) the expressions depend on, or None
     name : label of the compiled functions
+    expand : with MX expressions, expand the compiled functions to SX (slower to build, faster to
+        evaluate)
     """
 
-    def __init__(self, z, f, c_ineq=None, c_eq=None, p=None, name: str = "nlp"):
+    def __init__(self, z, f, c_ineq=None, c_eq=None, p=None, name: str = "nlp", expand: bool = False):
         import casadi as ca
 
         def cat(c):
@@ -176,6 +178,9 @@ class NLP:
         self._f = ca.Function(f"{name}_f", args, [f, ca.gradient(f, z)])
         self._gi = ca.Function(f"{name}_gi", args, [gi, ca.jacobian(gi, z)])
         self._ge = ca.Function(f"{name}_ge", args, [ge, ca.jacobian(ge, z)])
+        if expand and isinstance(z, ca.MX):
+            # MX graphs build fast; expanded to SX they evaluate faster (no per-node call overhead)
+            self._f, self._gi, self._ge = self._f.expand(), self._gi.expand(), self._ge.expand()
 
     # ------------------------------------------------------------------------------------------
     def _args(self, z, p):

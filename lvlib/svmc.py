@@ -51,6 +51,14 @@ class CorrectionOptions:
     shrink, grow : trust-region factors after a rejected / accepted step
     penalty : weight of the QP's elastic slack
     solver : cvxpy solver name
+    improve_steps : cost-improvement steps after feasibility (0 = the dissertation's algorithm, which
+        stops at the first feasible subspace); each linearizes the load and the constraints at the
+        current feasible solution and moves the subspace to lower the load (an SLP step with the same
+        move limits, in the spirit of the cost-improving second step of {cite}`xu2012sequential`), then
+        re-solves the VMC; a step is kept only if the new subspace solution is feasible and cheaper
+    improve_rtol : stop improving when a kept step lowers the cost by less than this fraction
+    regularization : weight of 0.5 |d|^2 in the improvement QP
+    restore_steps : correction steps allowed after an improvement step to regain feasibility
     """
 
     max_iter: int = 30
@@ -62,6 +70,10 @@ class CorrectionOptions:
     grow: float = 1.5
     penalty: float = 1e3
     solver: str = "CLARABEL"
+    improve_steps: int = 0
+    improve_rtol: float = 1e-3
+    regularization: float = 0.1
+    restore_steps: int = 3
 
     def __post_init__(self):
         if self.max_iter < 0:
@@ -89,6 +101,14 @@ class CorrectionQP:
         self.lim = cp.Parameter(n, nonneg=True)
         cons = [self.c + self.J @ self.d + self.sig >= 0, cp.abs(self.d) <= self.lim]
         self.qp = cp.Problem(cp.Minimize(0.5 * cp.sum_squares(self.d) + options.penalty * self.sig), cons)
+        # cost-improvement QP: min S' + mu/2 |d|^2 s.t. linearized loads <= S', constraints, move limits
+        self.Jq = cp.Parameter((prob.N + 1, n))
+        self.q = cp.Parameter(prob.N + 1)
+        self.Snew = cp.Variable()
+        cons_i = [self.c + self.J @ self.d + self.sig >= 0, cp.abs(self.d) <= self.lim,
+                  self.q + self.Jq @ self.d <= self.Snew]
+        self.qp_improve = cp.Problem(cp.Minimize(self.Snew + 0.5 * options.regularization * cp.sum_squares(self.d)
+                                                 + options.penalty * self.sig), cons_i)
 
     def limits(self, u, sub: Subspace, scale: float = 1.0) -> np.ndarray:
         """Move limits (eq. 3.46) in the QP's scaled variables."""
@@ -100,8 +120,11 @@ class CorrectionQP:
         lc = np.maximum(o.move_fraction * np.abs(pv[3:]), o.floor_c / _CS)
         return scale * np.concatenate([lw, lxr, lc])
 
-    def step(self, u, sub: Subspace, scale: float = 1.0):
-        """Solve the QP at ``(u, sub)``; returns ``(u_new, sub_new, info)``."""
+    def step(self, u, sub: Subspace, scale: float = 1.0, improve: bool = False):
+        """Solve the correction QP (or, with ``improve``, the cost-improvement QP) at ``(u, sub)``.
+
+        Returns ``(u_new, sub_new, info)``.
+        """
         p = self.prob
         c, Jup = p.constraints(u, sub)                 # Jacobian w.r.t. [u, p]
         A = p.precondition(u, sub)                     # whitened v-steps: dv = A dw
@@ -110,15 +133,22 @@ class CorrectionQP:
         self.J.value = Jw
         self.c.value = c
         self.lim.value = self.limits(u, sub, scale)
+        qp = self.qp
+        if improve:
+            q, Jq = p.load(u, sub)
+            Jqw = Jq.copy()
+            Jqw[:, :p.nu] = Jq[:, :p.nu] @ A
+            self.q.value, self.Jq.value = q, Jqw
+            qp = self.qp_improve
         tic = time.perf_counter()
-        self.qp.solve(solver=self.options.solver)
+        qp.solve(solver=self.options.solver)
         wall = time.perf_counter() - tic
         if self.d.value is None:
-            raise RuntimeError(f"constraint-correction QP failed: {self.qp.status}")
+            raise RuntimeError(f"constraint-correction QP failed: {qp.status}")
         d = np.asarray(self.d.value, float)
         u_new = np.asarray(u) + A @ d[:p.nu]
         sub_new = Subspace.from_vector(sub.vector() + d[p.nu:])
-        info = dict(status=self.qp.status, slack=float(self.sig.value), step_norm=float(np.linalg.norm(d)),
+        info = dict(status=qp.status, slack=float(self.sig.value), step_norm=float(np.linalg.norm(d)),
                     qp_time=wall, predicted_violation=float(max(0.0, np.max(-(c + Jw @ d)))))
         return u_new, sub_new, info
 
@@ -131,7 +161,7 @@ def svmc_from_problem(prob: VMCProblem, qp: CorrectionQP | None = None,
     qp = CorrectionQP(prob, options) if qp is None else qp
     sub = prob.initial_subspace() if subspace is None else subspace
     sol: VMCSolution = prob.solve(sub, u0)                                   # steps 1-2
-    hist = [dict(iter=0, violation=sol.violation, cost=float(np.sqrt(sol.S)) * 1e3, accepted=True,
+    hist = [dict(iter=0, phase="vmc", violation=sol.violation, cost=float(np.sqrt(sol.S)) * 1e3, accepted=True,
                  sqp_iterations=sol.iterations, scale=1.0)]
     n_it, n_fev, scale = sol.iterations, sol.n_fev, 1.0
     k = 0
@@ -147,18 +177,63 @@ def svmc_from_problem(prob: VMCProblem, qp: CorrectionQP | None = None,
         n_it += new.iterations
         n_fev += new.n_fev
         accepted = bool(new.success or new.violation < sol.violation)
-        hist.append(dict(iter=k, violation=new.violation, cost=float(np.sqrt(new.S)) * 1e3, accepted=accepted,
+        hist.append(dict(iter=k, phase="correct", violation=new.violation, cost=float(np.sqrt(new.S)) * 1e3,
+                         accepted=accepted,
                          sqp_iterations=new.iterations, scale=scale, **qinfo))
         if accepted:
             sol = new
             scale = min(scale * options.grow, 1.0)
         else:
             scale *= options.shrink
+    n_corr = k
+    # optional cost improvement (not in the dissertation): SLP steps between feasible subspaces
+    scale, kept = 1.0, 0
+    j = 0
+    while sol.success and j < options.improve_steps and scale > 1e-3:
+        j += 1
+        try:
+            u_new, sub_new, qinfo = qp.step(sol.u, sol.subspace, scale, improve=True)
+        except (RuntimeError, ValueError) as exc:
+            hist.append(dict(iter=k + j, phase="improve", violation=sol.violation, cost=float("nan"),
+                             accepted=False, sqp_iterations=0, scale=scale, error=str(exc)))
+            break
+        new = prob.solve(sub_new, u_new)
+        n_it += new.iterations
+        n_fev += new.n_fev
+        r = 0
+        while not new.success and r < options.restore_steps and new.violation < 10.0:
+            # feasibility restoration: correction steps (cost ignored) from the improved subspace
+            r += 1
+            try:
+                u_r, sub_r, _ = qp.step(new.u, new.subspace, 1.0)
+            except (RuntimeError, ValueError):
+                break
+            cand = prob.solve(sub_r, u_r)
+            n_it += cand.iterations
+            n_fev += cand.n_fev
+            if cand.violation < new.violation:
+                new = cand
+            else:
+                break
+        qinfo["restorations"] = r
+        accepted = bool(new.success and new.S < sol.S)
+        hist.append(dict(iter=k + j, phase="improve", violation=new.violation, cost=float(np.sqrt(new.S)) * 1e3,
+                         accepted=accepted, sqp_iterations=new.iterations, scale=scale, **qinfo))
+        if accepted:
+            gain = 1.0 - np.sqrt(new.S / sol.S)
+            sol, kept = new, kept + 1
+            scale = min(scale * options.grow, 1.0)
+            if gain < options.improve_rtol:
+                break
+        else:
+            scale *= options.shrink
     wall = time.perf_counter() - tic
-    msg = ("feasible subspace found after %d correction step(s)" % k) if sol.success else (
-        "no feasible subspace after %d correction step(s): %s" % (k, sol.message))
+    msg = ("feasible subspace found after %d correction step(s)" % n_corr) if sol.success else (
+        "no feasible subspace after %d correction step(s): %s" % (n_corr, sol.message))
+    if kept:
+        msg += "; %d cost-improvement step(s) kept" % kept
     return prob.result(sol, method="svmc", wall_time=wall, iterations=n_it, n_fev=n_fev,
-                       info={"history": hist, "corrections": k}, message=msg)
+                       info={"history": hist, "corrections": n_corr, "improvements": kept}, message=msg)
 
 
 def solve_svmc(sc, N: int = 20, options: VMCOptions = VMCOptions(),

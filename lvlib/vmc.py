@@ -87,6 +87,8 @@ class VMCOptions:
     prey: Literal["smooth", "nodes"] = "smooth"
     n_modes: int = 5
     elastic_penalty: float = 100.0
+    graph: str = "mx"
+    expand: bool = True
     interp: str = "lagrange"
     reintegrate: bool = True
     sqp: SQPOptions = field(default_factory=SQPOptions)
@@ -217,6 +219,40 @@ def prey_cubic(bc: Boundary, t):
     return pos, vel, acc
 
 
+def _node_function(sc, consistency: str):
+    """CasADi function of one node: ``(t, r, rdot, rddot) -> (theta, psi, (Q alpha_T)^2, res, sarg, axg)``.
+
+    Guidance inversion eq. 3.22-3.23, load in (kPa rad)^2, consistency residual ``res`` [m/s^2]
+    (eq. 3.24-3.27 or the exact norm form), ``sarg = -m Z''/f_x`` (= sin theta) and ``(X'' + g)/g``.
+    """
+    import casadi as ca
+
+    from ._backend import CASADI
+    from .reference import qalpha_squared_symbolic
+
+    t = ca.SX.sym("t")
+    r, vv, a = ca.SX.sym("r", 3), ca.SX.sym("v", 3), ca.SX.sym("a", 3)
+    g = sc.mission.g
+    cd = lambda M: sc.vehicle.aero.symbolic(M, "cd")
+    f0 = _forces(sc, t, r[0], vv[0], vv[1], vv[2], 0.0, 0.0, CASADI, cd)
+    fx, m = f0["fx"], f0["mass"]                 # thrust and drag do not depend on the attitude
+    sarg = -m * a[2] / fx                                                          # eq. 3.22
+    axg = a[0] + g
+    th = ca.asin(ca.fmin(ca.fmax(sarg, -0.99999), 0.99999))
+    ps = ca.atan2(a[1], axg)                                                       # eq. 3.23
+    f = _forces(sc, t, r[0], vv[0], vv[1], vv[2], th, ps, CASADI, cd)
+    qa2 = qalpha_squared_symbolic(f) / _QS**2
+    V = ca.sqrt(ca.sumsqr(vv))
+    if consistency == "vdot":
+        e = ca.vertcat(ca.cos(th) * ca.cos(ps), ca.cos(th) * ca.sin(ps), -ca.sin(th))
+        vdot = ca.dot(vv, a) / V                                                   # eq. 3.27
+        vdot_d = fx / m * ca.dot(e, vv) / V - g * vv[0] / V                        # eq. 3.24
+        res = vdot - vdot_d
+    else:
+        res = ca.sqrt(axg**2 + a[1] ** 2 + a[2] ** 2) - fx / m
+    return ca.Function("vmc_node", [t, r, vv, a], [th, ps, qa2, res, sarg, axg / g])
+
+
 def _smooth_modes(tau, n_modes: int, T: float):
     """Values and time derivatives of ``phi_k = (1 - tau^2)^2 P_k(tau)`` at ``tau`` (k < n_modes)."""
     from numpy.polynomial import Polynomial, legendre as L
@@ -275,9 +311,6 @@ class VMCProblem:
     def __init__(self, sc, N: int = 20, options: VMCOptions = VMCOptions(), boundary: Boundary | None = None):
         import casadi as ca
 
-        from ._backend import CASADI
-        from .reference import qalpha_squared_symbolic
-
         if isinstance(N, bool) or not isinstance(N, (int, np.integer)) or N < 4:
             raise ValueError(f"VMC: N must be an integer >= 4 (N - 3 free PCP nodes), got {N!r}")
         N = int(N)
@@ -310,46 +343,27 @@ class VMCProblem:
         self.nu = nu
         n = N + 1
 
-        u = ca.SX.sym("u", nu)
-        p = ca.SX.sym("p", 3 + 3 * nc)
-        S = ca.SX.sym("S")
+        SYM = ca.MX if options.graph == "mx" else ca.SX
+        u = SYM.sym("u", nu)
+        p = SYM.sym("p", 3 + 3 * nc)
+        S = SYM.sym("S")
         xr = p[:3] * _XS
-        C = ca.reshape(p[3:], 3, nc).T * _CS if nc else ca.SX.zeros(0, 3)   # (nc, 3), row-major c
+        C = ca.reshape(p[3:], 3, nc).T * _CS if nc else SYM.zeros(0, 3)   # (nc, 3), row-major c
         v = ca.DM(Pv) @ u + ca.DM(qv)
         vd = ca.DM(D1) @ v
         vdd = ca.DM(D2) @ v
-        g = sc.mission.g
-        cd = lambda M: sc.vehicle.aero.symbolic(M, "cd")
-        theta_l, psi_l, qa2_l, res_l, sarg_l, axg_l, ra_l = [], [], [], [], [], [], []
-        for k in range(n):
-            xp = [float(xp0[k, i]) + (ca.dot(ca.DM(B[k]), C[:, i]) if nc else 0) for i in range(3)]
-            xpd = [float(xp1[k, i]) + (ca.dot(ca.DM(B1[k]), C[:, i]) if nc else 0) for i in range(3)]
-            xpdd = [float(xp2[k, i]) + (ca.dot(ca.DM(B2[k]), C[:, i]) if nc else 0) for i in range(3)]
-            ra = [xr[i] + v[k] * (xp[i] - xr[i]) for i in range(3)]                       # eq. 3.19
-            va = [vd[k] * (xp[i] - xr[i]) + v[k] * xpd[i] for i in range(3)]              # eq. 3.20
-            aa = [vdd[k] * (xp[i] - xr[i]) + 2 * vd[k] * xpd[i] + v[k] * xpdd[i] for i in range(3)]  # 3.21
-            tk = float(self.t[k])
-            f0 = _forces(sc, tk, ra[0], va[0], va[1], va[2], 0.0, 0.0, CASADI, cd)
-            fx, m = f0["fx"], f0["mass"]
-            sarg = -m * aa[2] / fx                                                      # eq. 3.22
-            axg = aa[0] + g
-            th = ca.asin(ca.fmin(ca.fmax(sarg, -0.99999), 0.99999))
-            ps = ca.atan2(aa[1], axg)                                                    # eq. 3.23
-            f = _forces(sc, tk, ra[0], va[0], va[1], va[2], th, ps, CASADI, cd)
-            qa2 = qalpha_squared_symbolic(f)
-            V = ca.sqrt(va[0] ** 2 + va[1] ** 2 + va[2] ** 2)
-            if options.consistency == "vdot":
-                e = (ca.cos(th) * ca.cos(ps), ca.cos(th) * ca.sin(ps), -ca.sin(th))
-                vdot = (va[0] * aa[0] + va[1] * aa[1] + va[2] * aa[2]) / V                 # eq. 3.27
-                vdot_d = fx / m * (e[0] * va[0] + e[1] * va[1] + e[2] * va[2]) / V - g * va[0] / V  # 3.24
-                res = vdot - vdot_d
-            else:
-                res = ca.sqrt(axg**2 + aa[1] ** 2 + aa[2] ** 2) - fx / m
-            theta_l.append(th), psi_l.append(ps), qa2_l.append(qa2 / _QS**2), res_l.append(res)
-            sarg_l.append(sarg), axg_l.append(axg / g), ra_l.append(ca.vertcat(*ra, *va, *aa))
-        theta, psi = ca.vertcat(*theta_l), ca.vertcat(*psi_l)
-        qa2, res = ca.vertcat(*qa2_l), ca.vertcat(*res_l)
-        sarg, axg = ca.vertcat(*sarg_l), ca.vertcat(*axg_l)
+        fnode = _node_function(sc, options.consistency)
+        # path at all nodes (eq. 3.19-3.21), as (n, 3) SX matrices
+        XP = ca.DM(xp0) + (ca.DM(B) @ C if nc else 0)
+        XPd = ca.DM(xp1) + (ca.DM(B1) @ C if nc else 0)
+        XPdd = ca.DM(xp2) + (ca.DM(B2) @ C if nc else 0)
+        REL = XP - ca.repmat(xr.T, n, 1)
+        vv, vdv, vddv = ca.repmat(v, 1, 3), ca.repmat(vd, 1, 3), ca.repmat(vdd, 1, 3)
+        RA = ca.repmat(xr.T, n, 1) + vv * REL                                   # eq. 3.19
+        VA = vdv * REL + vv * XPd                                               # eq. 3.20
+        AA = vddv * REL + 2 * vdv * XPd + vv * XPdd                             # eq. 3.21
+        outs = fnode.map(n)(ca.DM(self.t).T, RA.T, VA.T, AA.T)
+        theta, psi, qa2, res, sarg, axg = (ca.vec(o) for o in outs)
         tol = options.vdot_tol
         b0 = sc.mission.theta0_max
         smax = float(np.sin(options.theta_max))
@@ -378,17 +392,16 @@ class VMCProblem:
         # elastic form: one slack sigma >= 0 relaxes every row of eq. 3.43, with an exact L-inf
         # penalty; sigma = 0 at the optimum of a feasible subspace, and an infeasible subspace gives
         # its least-infeasible path (the point where the constraint correction linearizes)
-        sig = ca.SX.sym("sigma")
-        epi = S - qa2                                   # epigraph of eq. 3.32 in squared form
+        sig = SYM.sym("sigma")
         epi = S - qa2                                   # epigraph of eq. 3.32 in squared form
         # preconditioned variables: v_free = v_ref + A w, where A whitens the constraint Jacobian at
         # the start point (A = V Sigma^-1 from its SVD, see precondition()): one unit of w changes
         # the scaled constraints by O(1).  Plain v is badly scaled (sensitivities 1e3-1e5 per unit
         # of v, amplified by D^2 near the clustered end nodes) and SLSQP's BFGS then needs 100+
         # iterations.  v_ref and A are NLP parameters: no recompilation.
-        w = ca.SX.sym("w", nu)
-        vref = ca.SX.sym("vref", nu)
-        Amat = ca.SX.sym("A", nu, nu)
+        w = SYM.sym("w", nu)
+        vref = SYM.sym("vref", nu)
+        Amat = SYM.sym("A", nu, nu)
         u_of_w = vref + Amat @ w
         epi_w, g_w = ca.substitute([epi, gvec], [u], [u_of_w])
         lo, hi = options.v_bounds
@@ -396,11 +409,12 @@ class VMCProblem:
         z = ca.vertcat(w, S, sig)
         pfull = ca.vertcat(p, vref, ca.vec(Amat))
         self.nlp = NLP(z, S + options.elastic_penalty * sig, c_ineq=[epi_w, g_w + sig, vbox], p=pfull,
-                       name=f"vmc{N}")
+                       name=f"vmc{N}", expand=options.expand)
         self._jac_u = ca.Function("vmc_jac_u", [u, p], [ca.jacobian(gvec, u)])
         X = ca.vertcat(u, p)
         self._cons_fun = ca.Function("vmc_cons", [u, p], [gvec, ca.jacobian(gvec, X)])
-        self._path_fun = ca.Function("vmc_path", [u, p], [ca.horzcat(*ra_l).T, theta, psi, qa2, res, v])
+        self._path_fun = ca.Function("vmc_path", [u, p], [ca.horzcat(RA, VA, AA), theta, psi, qa2, res, v])
+        self._qa_fun = ca.Function("vmc_qa", [u, p], [qa2, ca.jacobian(qa2, X)])
 
     # ------------------------------------------------------------------------------------------
     def initial_subspace(self, k: float | None = None, c=None) -> Subspace:
@@ -421,6 +435,11 @@ class VMCProblem:
         """Scaled constraint vector ``c >= 0`` of eq. 3.43 and its Jacobian w.r.t. ``[u, p]``."""
         c, J = self._cons_fun(np.asarray(u, float), sub.vector())
         return np.asarray(c).ravel(), np.asarray(J)
+
+    def load(self, u, sub: Subspace):
+        """Nodal ``(Q alpha_T)^2`` [(kPa rad)^2] and its Jacobian w.r.t. ``[u, p]``."""
+        q, J = self._qa_fun(np.asarray(u, float), sub.vector())
+        return np.asarray(q).ravel(), np.asarray(J)
 
     def violation(self, u, sub: Subspace) -> float:
         """Largest violation of eq. 3.43 (scaled rows: fraction of each bound)."""
