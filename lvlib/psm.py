@@ -37,7 +37,7 @@ from .trajectory import Guidance, TrajectoryResult, reintegrate
 
 __all__ = ["PSMOptions", "solve_psm", "node_derivatives", "prey_guess", "build_psm_nlp"]
 
-_RS = 1e4      # position scaling: 10 km
+_RS = 1e3      # position scaling: 1 km (SLSQP converged more often than with 10 km, see the book)
 _VS = 1e3      # velocity scaling: 1 km/s
 _QS = 1e3      # cost scaling: kPa rad
 _AS = 10.0     # acceleration scaling: 10 m/s^2
@@ -52,19 +52,29 @@ class PSMOptions:
     ----------
     vdot_tol : bound on |Vdot - Vdot^d| at the nodes [m/s^2] (eq. 3.33: 1)
     theta0_bound : impose ``|theta(t_0)|, |psi(t_0)| <= theta0_max`` (eq. 3.34-3.35)
+    inversion : 'direction' (default): theta = atan2(-Z'', sqrt((X'' + g)^2 + Y''^2)), the pitch of
+        the required specific force r'' + g e_X, equal to eq. 3.22 wherever the thrust magnitude is
+        consistent (|r'' + g e_X| = f_x/m) and smooth everywhere; 'asin': eq. 3.22 as printed,
+        asin(-m Z''/f_x), which has no derivative where |m Z''/f_x| >= 1 (where SLSQP's first
+        iterates from the prey land)
     interpolation : guidance between nodes, 'lagrange' (the LGL polynomial, default), 'pchip' or
         'linear' (see :class:`lvlib.trajectory.Guidance`)
+    qalpha_limit : also require max Q alpha_T <= the scenario's qalpha_max (Table 3.1), as VMC does
     reintegrate : fly the solution through eq. 3.18 with the adaptive integrator afterwards
     """
 
     vdot_tol: float = 1.0
     theta0_bound: bool = True
+    inversion: str = "direction"
     interpolation: str = "lagrange"
+    qalpha_limit: bool = True
     reintegrate: bool = True
 
     def __post_init__(self):
         if not (np.isfinite(self.vdot_tol) and self.vdot_tol > 0):
             raise ValueError("PSMOptions: vdot_tol must be positive and finite")
+        if self.inversion not in ("direction", "asin"):
+            raise ValueError(f"PSMOptions: unknown inversion {self.inversion!r}")
         if self.interpolation not in ("lagrange", "pchip", "linear"):
             raise ValueError(f"PSMOptions: unknown interpolation {self.interpolation!r}")
 
@@ -112,9 +122,10 @@ def build_psm_nlp(sc, n_nodes: int, options: PSMOptions = PSMOptions()):
 
     Returns
     -------
-    dict with ``z`` (``[X_1, Y_1, Z_1, ..., X_N, Y_N, Z_N, s]``, positions in units of 10 km, s in
-    (kPa rad)^2), ``f``, ``c_ineq`` (``>= 0``), ``c_eq`` (``= 0``), ``lbz``, ``ubz``, ``t_nodes``,
-    and ``out`` (expressions of r, v, theta, psi at the nodes, physical units).
+    dict with ``u`` (``[X_1, Y_1, Z_1, ..., X_N, Y_N, Z_N]`` in units of 10 km), ``S`` (epigraph
+    variable, (kPa rad)^2), ``f``, ``c_ineq`` (``>= 0``; the first ``n_epi`` rows are the epigraph),
+    ``c_eq`` (``= 0``), the position box ``lbu``, ``ubu``, ``t_nodes``, and ``out`` (expressions of
+    r, v, theta, psi, (Q alpha_T)^2 at the nodes, physical units).
     """
     import casadi as ca
 
@@ -135,9 +146,12 @@ def build_psm_nlp(sc, n_nodes: int, options: PSMOptions = PSMOptions()):
     _, f0 = rhs3_symbolic(sc, ts, x, 0.0, 0.0)       # f_x and m do not depend on the attitude
     fx, m = f0["fx"], f0["mass"]
     sth = -m * acc[2] / fx
-    # clipped only outside the feasible set (|theta| < pi/2 is a constraint), strictly inside +-1
-    # so that the derivative stays finite (asin'(1) * 0 would be NaN)
-    th = ca.asin(ca.fmin(ca.fmax(sth, -_SMAX), _SMAX))
+    if options.inversion == "asin":                  # eq. 3.22 as printed
+        # clipped outside the feasible set (|theta| < pi/2 is a constraint), strictly inside +-1 so
+        # that the derivative stays finite (asin'(1) * 0 would be NaN); flat where clipped
+        th = ca.asin(ca.fmin(ca.fmax(sth, -_SMAX), _SMAX))
+    else:                                            # the direction of r'' + g e_X (eq. 3.18)
+        th = ca.atan2(-acc[2], ca.sqrt((acc[0] + g0) ** 2 + acc[1] ** 2))
     ps = ca.atan2(acc[1], acc[0] + g0)
     _, f = rhs3_symbolic(sc, ts, x, th, ps)
     qa2 = qalpha_squared_symbolic(f) / _QS**2
@@ -153,22 +167,21 @@ def build_psm_nlp(sc, n_nodes: int, options: PSMOptions = PSMOptions()):
                       (V[0, :].T - ca.DM(v0)) / _VS, (V[N - 1, :].T - ca.DM(sc.v_f)) / _VS)   # eq. 3.39, 3.41
     tol = options.vdot_tol
     half = np.sin(np.pi / 2 - 1e-3)
-    c_ineq = [S * S - QA.T,                                  # epigraph of eq. 3.53: (Q alpha_T)^2 <= s^2
+    c_ineq = [S - QA.T,                                      # epigraph of eq. 3.53: (Q alpha_T)^2 <= S
               (tol - DV.T) / _AS, (tol + DV.T) / _AS,        # eq. 3.33
               half - STH.T, half + STH.T,                    # eq. 3.36: |theta| < pi/2
               AXG.T / _AS]                                   # eq. 3.37: X'' + g > 0 <=> |psi| < pi/2
     if options.theta0_bound:
         b0 = sc.mission.theta0_max
         c_ineq += [b0 - TH[0], b0 + TH[0], b0 - PS[0], b0 + PS[0]]        # eq. 3.34-3.35
-    w = ca.vertcat(Z, S)
-    lbz = np.concatenate([np.full(3 * N, -np.inf), [0.0]])
-    ubz = np.full(3 * N + 1, np.inf)
+    lbu = np.full(3 * N, -np.inf)
+    ubu = np.full(3 * N, np.inf)
     # a box that keeps SLSQP's iterates inside the model's range (not active at the solutions)
-    lbz[0:3 * N:3], ubz[0:3 * N:3] = 0.0, 8.0                # altitude 0-80 km
-    lbz[1:3 * N:3], ubz[1:3 * N:3] = -2.0, 2.0               # cross-range +-20 km
-    lbz[2:3 * N:3], ubz[2:3 * N:3] = -2.0, 6.0               # down-range -20 to 60 km
-    return dict(z=w, f=S, c_ineq=ca.vertcat(*c_ineq), c_eq=c_eq, lbz=lbz, ubz=ubz, t_nodes=tk,
-                out=(R, V, TH.T, PS.T, QA.T))
+    lbu[0::3], ubu[0::3] = 0.0, 80e3 / _RS                   # altitude 0-80 km
+    lbu[1::3], ubu[1::3] = -20e3 / _RS, 20e3 / _RS           # cross-range +-20 km
+    lbu[2::3], ubu[2::3] = -20e3 / _RS, 60e3 / _RS           # down-range -20 to 60 km
+    return dict(u=Z, S=S, f=S, c_ineq=ca.vertcat(*c_ineq), c_eq=c_eq, lbu=lbu, ubu=ubu, t_nodes=tk,
+                n_epi=N, out=(R, V, TH.T, PS.T, QA.T))
 
 
 def solve_psm(sc, n_nodes: int, options: PSMOptions = PSMOptions(), guess=None,
@@ -201,21 +214,26 @@ def solve_psm(sc, n_nodes: int, options: PSMOptions = PSMOptions(), guess=None,
     R0 = prey_guess(sc, tk) if guess is None else np.asarray(guess, float)
     if R0.shape != (N, 3) or not np.all(np.isfinite(R0)):
         raise ValueError(f"guess must be a finite ({N}, 3) array of positions")
-    fout = ca.Function("out", [nlp["z"]], list(nlp["out"]))
-    z0 = np.concatenate([(R0 / _RS).ravel(), [0.0]])
-    qa0 = np.asarray(fout(z0)[4]).ravel()
-    z0[-1] = float(np.sqrt(np.max(qa0[np.isfinite(qa0)]))) if np.any(np.isfinite(qa0)) else 1.0
-    problem = NLP(nlp["z"], nlp["f"], c_ineq=nlp["c_ineq"], c_eq=nlp["c_eq"], name="psm")
-    sol = problem.solve(z0, nlp["lbz"], nlp["ubz"], options=sqp_options or SQPOptions())
+    U, S = nlp["u"], nlp["S"]
+    nu = 3 * N
+    fout = ca.Function("out", [U], list(nlp["out"]))
+    u0 = np.clip((R0 / _RS).ravel(), nlp["lbu"], nlp["ubu"])
+    qa0 = np.asarray(fout(u0)[4]).ravel()
+    S0 = float(np.max(qa0)) if np.all(np.isfinite(qa0)) else 1.0
+    lbz = np.concatenate([nlp["lbu"], [0.0]])
+    ubz = np.concatenate([nlp["ubu"], [(sc.mission.qalpha_max / _QS) ** 2 if options.qalpha_limit else np.inf]])
+    problem = NLP(ca.vertcat(U, S), S, c_ineq=nlp["c_ineq"], c_eq=nlp["c_eq"], name=f"psm{N}", expand=True)
+    sol = problem.solve(np.concatenate([u0, [min(S0, ubz[-1])]]), lbz, ubz, options=sqp_options or SQPOptions())
+    u_opt = sol.z[:nu]
     wall = time.perf_counter() - tic
 
-    R, V, TH, PS, _ = (np.asarray(a, float) for a in fout(sol.z))
+    R, V, TH, PS, _ = (np.asarray(a, float) for a in fout(u_opt))
     th, ps = TH.ravel(), PS.ravel()
     nodal = evaluate3(sc, tk, R, V, th, ps)
     guid = Guidance(tk, th, ps, kind=options.interpolation)
     rei = None
     info = {"solver_time": float(sol.wall_time), "status": int(sol.status), "n_jev": int(sol.n_jev),
-            "epigraph_cost": float(sol.z[-1] * _QS)}
+            "epigraph_cost": float(np.sqrt(max(sol.z[-1], 0.0)) * _QS)}
     if options.reintegrate:
         try:
             rei = reintegrate(sc, guid)
