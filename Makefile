@@ -7,6 +7,8 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 export MPLBACKEND := Agg
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
+# the chapters are the notebooks listed in _toc.yml (drafts not yet in the book are not tested)
+CHAPTERS := $(addsuffix .ipynb,$(filter-out book/index,$(shell grep -o 'book/[A-Za-z0-9_]*' _toc.yml)))
 
 .PHONY: book test unit nbval install clean
 
@@ -24,13 +26,14 @@ book: $(STAMP)
 	@echo "Book written to _build/html/index.html"
 
 unit: $(STAMP)
-	$(PY) -m pytest tests
+	$(PY) -m pytest tests -p no:cacheprovider
 
 nbval: $(STAMP)
-	$(PY) -m pytest --nbval book --nbval-sanitize-with book/sanitize.cfg -p no:cacheprovider
+	$(PY) -m pytest --nbval $(CHAPTERS) --nbval-sanitize-with book/sanitize.cfg -p no:cacheprovider
 
 test: $(STAMP)
-	$(PY) -m pytest tests --nbval book --nbval-sanitize-with book/sanitize.cfg -p no:cacheprovider
+	$(PY) -m pytest tests -p no:cacheprovider
+	$(PY) -m pytest --nbval $(CHAPTERS) --nbval-sanitize-with book/sanitize.cfg -p no:cacheprovider
 
 clean:
 	rm -rf _build

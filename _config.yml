@@ -11,7 +11,9 @@ exclude_patterns:
   - scripts/**
   - data/**
   - .ci/**
+  - ".pytest_cache/**"
   - "**/.pytest_cache/**"
+  - ".ipynb_checkpoints/**"
   - "**/.ipynb_checkpoints/**"
   - README.md
 execute:
