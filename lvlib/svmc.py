@@ -34,7 +34,7 @@ import numpy as np
 from .trajectory import TrajectoryResult
 from .vmc import Subspace, VMCOptions, VMCProblem, VMCSolution
 
-__all__ = ["CorrectionOptions", "CorrectionQP", "solve_svmc", "svmc_from_problem"]
+__all__ = ["CorrectionOptions", "CorrectionQP", "solve_svmc", "svmc_from_problem", "VARIANTS", "summary", "series"]
 
 
 @dataclass(frozen=True)
@@ -158,7 +158,11 @@ def svmc_from_problem(prob: VMCProblem, qp: CorrectionQP | None = None,
                       u0=None) -> TrajectoryResult:
     """Run the sequential VMC (steps 1-4) on a compiled problem; see :func:`solve_svmc`."""
     tic = time.perf_counter()
-    qp = CorrectionQP(prob, options) if qp is None else qp
+    if qp is None:                      # one QP per (problem, options), reused across calls
+        cache = prob.__dict__.setdefault("_qp_cache", {})
+        qp = cache.get(options)
+        if qp is None:
+            qp = cache[options] = CorrectionQP(prob, options)
     sub = prob.initial_subspace() if subspace is None else subspace
     sol: VMCSolution = prob.solve(sub, u0)                                   # steps 1-2
     hist = [dict(iter=0, phase="vmc", violation=sol.violation, cost=float(np.sqrt(sol.S)) * 1e3, accepted=True,
@@ -252,3 +256,41 @@ def solve_svmc(sc, N: int = 20, options: VMCOptions = VMCOptions(),
     res = svmc_from_problem(prob, None, correction, sub)
     res.info["build_time"] = build
     return res
+
+
+# ------------------------------------------------------------------------------------------------
+# helpers for the scripts and the book (JSON-friendly summaries)
+# ------------------------------------------------------------------------------------------------
+#: the two configurations reported in the book: the algorithm as published (eq. 3.33 with 1 m/s^2,
+#: stop at the first feasible subspace) and a dynamically consistent one (0.1 m/s^2, then
+#: cost-improvement steps)
+VARIANTS = {
+    "published": (VMCOptions(vdot_tol=1.0), CorrectionOptions()),
+    "consistent": (VMCOptions(vdot_tol=0.1), CorrectionOptions(improve_steps=20)),
+}
+
+
+def summary(res: TrajectoryResult) -> dict:
+    """Scalar figures of a result (nodal and re-integrated cost, terminal errors, effort)."""
+    pe, ve = res.terminal_errors
+    return dict(success=bool(res.success), cost_nodal=float(res.cost_nodal), cost_reint=float(res.cost_reintegrated),
+                pos_error=float(pe), vel_error=float(ve), violation=float(res.constraint_violation),
+                wall_time=float(res.wall_time), iterations=int(res.iterations), n_fev=int(res.n_fev),
+                corrections=int(res.info.get("corrections", 0)), improvements=int(res.info.get("improvements", 0)),
+                theta0_deg=float(np.rad2deg(res.nodal.theta[0])), psi0_deg=float(np.rad2deg(res.nodal.psi[0])),
+                max_consistency=float(np.max(np.abs(res.info.get("consistency", [np.nan])))))
+
+
+def series(flight, step: int = 1) -> dict:
+    """Time histories of a :class:`~lvlib.dynamics.FlightState3` as lists (every ``step``-th sample)."""
+    s = slice(None, None, step)
+    out = {k: np.asarray(getattr(flight, k))[s].tolist() for k in
+           ("t", "theta", "psi", "alpha", "beta", "q", "qalpha", "mach")}
+    out["r"] = np.asarray(flight.r)[s].tolist()
+    out["v"] = np.asarray(flight.v)[s].tolist()
+    if len(out["t"]) and out["t"][-1] != float(flight.t[-1]):
+        for k in ("t", "theta", "psi", "alpha", "beta", "q", "qalpha", "mach"):
+            out[k].append(float(np.asarray(getattr(flight, k))[-1]))
+        out["r"].append(np.asarray(flight.r)[-1].tolist())
+        out["v"].append(np.asarray(flight.v)[-1].tolist())
+    return out

@@ -46,6 +46,7 @@ from typing import Literal
 import numpy as np
 
 from .dynamics import _forces, evaluate3
+from .frames import body_axis
 from .lgl import lgl, time_nodes
 from .sqp import NLP, SQPOptions
 from .trajectory import Guidance, TrajectoryResult, reintegrate
@@ -240,7 +241,13 @@ def _node_function(sc, consistency: str):
     axg = a[0] + g
     th = ca.asin(ca.fmin(ca.fmax(sarg, -0.99999), 0.99999))
     ps = ca.atan2(a[1], axg)                                                       # eq. 3.23
-    f = _forces(sc, t, r[0], vv[0], vv[1], vv[2], th, ps, CASADI, cd)
+    # body-axis air velocity (eq. 2.8-2.9, phi = 0), the same formulas as lvlib.dynamics._forces,
+    # without evaluating the atmosphere, thrust and drag a second time
+    _, wy, wz = sc.wind.components(r[0], CASADI)
+    ux, uy, uz = vv[0], vv[1] - wy, vv[2] - wz
+    ex, ey, ez = body_axis(th, ps, CASADI)
+    f = dict(q=f0["q"], ub=ex * ux + ey * uy + ez * uz, vb=-ca.sin(ps) * ux + ca.cos(ps) * uy,
+             wb=ca.sin(th) * ca.cos(ps) * ux + ca.sin(th) * ca.sin(ps) * uy + ca.cos(th) * uz)
     qa2 = qalpha_squared_symbolic(f) / _QS**2
     V = ca.sqrt(ca.sumsqr(vv))
     if consistency == "vdot":
