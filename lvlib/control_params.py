@@ -30,6 +30,7 @@ __all__ = [
     "LQG_WEIGHTS",
     "LQI_PI1_WEIGHTS",
     "LQI_PI2_WEIGHTS",
+    "LEAD_FIG44",
     "DISSERTATION_TABLE_4_2",
     "DISSERTATION_TEXT_MARGINS",
     "PROVENANCE",
@@ -136,6 +137,10 @@ LQG_WEIGHTS = LQGWeights(q_theta=2.369, q_rate=0.0, w_proc=25.97, w_rigid=0.0)
 LQI_PI1_WEIGHTS = LQIWeights(p1=15.78, p2=0.0, w_proc=133.4, w_rigid=0.0)
 LQI_PI2_WEIGHTS = LQIWeights(p1=8.205, p2=3.093, w_proc=133.4, w_rigid=0.0)
 
+#: Rigid-body lead ``K(s) = k (s + z)/(s + p)`` (negative feedback) used only to draw the
+#: root locus of Fig. 4.4: ``(k, z, p)`` with ``k`` [rad/rad], ``z, p`` [rad/s].
+LEAD_FIG44: tuple[float, float, float] = (3.0, 2.0, 10.0)
+
 #: Table 4.2 of the dissertation: (method, case, GRM dB, GM dB, PM deg).
 DISSERTATION_TABLE_4_2: tuple[tuple[str, str, float, float, float], ...] = (
     ("2-DOF H-inf", "nominal", -6.02, 10.14, 25.68),
@@ -197,6 +202,9 @@ def _provenance() -> tuple[tuple[str, object, str, str], ...]:
             (f"{name} w_rigid", w.w_rigid, "-", "chosen"),
             (f"{name} v_meas", w.v_meas, "-", "chosen (normalization)"),
         ]
+    rows += [("lead k", LEAD_FIG44[0], "rad/rad", "chosen: stable w/o actuator, not with (Fig. 4.4)"),
+             ("lead z", LEAD_FIG44[1], "rad/s", "chosen (Fig. 4.4 illustration)"),
+             ("lead p", LEAD_FIG44[2], "rad/s", "chosen (Fig. 4.4 illustration)")]
     return tuple(rows)
 
 

@@ -43,7 +43,7 @@ from scipy.optimize import brentq
 from .uncertainty import feedback_matrices
 
 __all__ = ["LoopMargins", "loop_margins", "loop_gain", "ss_freqresp", "cross_check",
-           "disk_margin", "nyquist_grid"]
+           "disk_margin", "nyquist_grid", "gain_sweep_poles"]
 
 
 @dataclass(frozen=True)
@@ -82,6 +82,18 @@ class LoopMargins:
     interval_stable: tuple[bool, ...]
     crossover_freqs: tuple[float, ...]
     crossover_pm_deg: tuple[float, ...]
+
+    def pm_in_band(self, w_lo: float, w_hi: float) -> float:
+        """Smallest ``|PM|`` [deg] over gain crossovers with ``w_lo <= w < w_hi`` [rad/s]."""
+        v = [abs(p) for w, p in zip(self.crossover_freqs, self.crossover_pm_deg)
+             if w_lo <= w < w_hi]
+        return float(min(v)) if v else float("inf")
+
+    def gm_in_band(self, w_lo: float, w_hi: float) -> float:
+        """Gain margin [dB] from the smallest critical gain > 1 whose crossing is in the band."""
+        v = [k for k, w in zip(self.critical_gains, self.critical_freqs)
+             if k > 1 and w_lo <= w < w_hi]
+        return float(20 * np.log10(min(v))) if v else float("inf")
 
 
 def ss_freqresp(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray,
@@ -347,3 +359,19 @@ def disk_margin(L: control.StateSpace, omega: np.ndarray | None = None) -> DiskM
     dpm = np.asarray(dpm, dtype=float).ravel()
     return DiskMargin(alpha=float(dm[j]), freq=float(w[j]), gm_db=float(dgm[j]),
                       pm_deg=float(dpm[j]))
+
+
+def gain_sweep_poles(L: control.StateSpace, gains: np.ndarray) -> np.ndarray:
+    """Root locus: closed-loop poles of ``1 + k L = 0`` for each gain ``k``.
+
+    Returns
+    -------
+    ndarray
+        Shape ``(len(gains), n)`` complex [1/s].
+    """
+    L = control.ss(L)
+    A, B, C, D = (np.asarray(M, dtype=float) for M in (L.A, L.B, L.C, L.D))
+    d = float(D[0, 0]) if D.size else 0.0
+    k = np.asarray(gains, float)
+    Acl = A[None] - (k / (1.0 + k * d))[:, None, None] * (B @ C)[None]
+    return np.linalg.eigvals(Acl)
