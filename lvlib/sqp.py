@@ -154,9 +154,12 @@ class NLP:
     name : label of the compiled functions
     expand : with MX expressions, expand the compiled functions to SX (slower to build, faster to
         evaluate)
+    jac_ineq : optional expression of the Jacobian of ``c_ineq`` w.r.t. ``z`` (e.g. assembled by the
+        chain rule from structure that AD would not exploit); default: CasADi AD
     """
 
-    def __init__(self, z, f, c_ineq=None, c_eq=None, p=None, name: str = "nlp", expand: bool = False):
+    def __init__(self, z, f, c_ineq=None, c_eq=None, p=None, name: str = "nlp", expand: bool = False,
+                 jac_ineq=None):
         import casadi as ca
 
         def cat(c):
@@ -176,7 +179,10 @@ class NLP:
         args = [z] if p is None else [z, p]
         self.np = 0 if p is None else int(p.shape[0])
         self._f = ca.Function(f"{name}_f", args, [f, ca.gradient(f, z)])
-        self._gi = ca.Function(f"{name}_gi", args, [gi, ca.jacobian(gi, z)])
+        Ji = ca.jacobian(gi, z) if jac_ineq is None else jac_ineq
+        if Ji.shape != (self.ni, self.nz):
+            raise ValueError(f"NLP: jac_ineq must be {self.ni} x {self.nz}, got {Ji.shape}")
+        self._gi = ca.Function(f"{name}_gi", args, [gi, Ji])
         self._ge = ca.Function(f"{name}_ge", args, [ge, ca.jacobian(ge, z)])
         if expand and isinstance(z, ca.MX):
             # MX graphs build fast; expanded to SX they evaluate faster (no per-node call overhead)
@@ -211,8 +217,15 @@ class NLP:
             v.append(float(np.max(z - np.asarray(ubz, float))))
         return max(v)
 
-    def solve(self, z0, lbz=None, ubz=None, p=None, options: SQPOptions = SQPOptions()) -> SQPResult:
-        """Solve from ``z0`` with bounds ``lbz``, ``ubz`` (arrays or None) and parameters ``p``."""
+    def solve(self, z0, lbz=None, ubz=None, p=None, options: SQPOptions = SQPOptions(),
+              precondition=None) -> SQPResult:
+        """Solve from ``z0`` with bounds ``lbz``, ``ubz`` (arrays or None) and parameters ``p``.
+
+        ``precondition``: optional square matrix ``T`` (k x k) acting on the first k variables: SLSQP
+        then iterates on ``y`` with ``z[:k] = z0[:k] + T y`` (gradients and Jacobians transformed in
+        NumPy), which fixes badly scaled or strongly coupled variables without recompiling.  Those k
+        variables must be unbounded (put their bounds in ``c_ineq``).
+        """
         from scipy.optimize import minimize
 
         z0 = np.asarray(z0, float).ravel()
@@ -227,27 +240,52 @@ class NLP:
         lb = np.full(self.nz, -np.inf) if lbz is None else np.asarray(lbz, float)
         ub = np.full(self.nz, np.inf) if ubz is None else np.asarray(ubz, float)
         z0 = np.clip(z0, lb, ub)
+        if precondition is None:
+            T, k = None, 0
+        else:
+            T = np.asarray(precondition, float)
+            k = T.shape[0]
+            if T.shape != (k, k) or k > self.nz or not np.all(np.isfinite(T)):
+                raise ValueError("NLP.solve: precondition must be a finite square matrix of size <= nz")
+            if np.any(np.isfinite(lb[:k])) or np.any(np.isfinite(ub[:k])):
+                raise ValueError("NLP.solve: preconditioned variables must be unbounded")
+        zbase = z0.copy()
+
+        def to_z(y):
+            if T is None:
+                return y
+            z = y.copy()
+            z[:k] = zbase[:k] + T @ y[:k]
+            return z
+
+        def to_y_jac(J):
+            if T is None:
+                return J
+            J = J.copy()
+            J[..., :k] = J[..., :k] @ T
+            return J
+
         counts = {"f": 0, "j": 0}
         cache: dict = {}
 
-        def fg(z):
-            k = z.tobytes()
-            if cache.get("fz") != k:
+        def fg(y):
+            key = y.tobytes()
+            if cache.get("fz") != key:
                 counts["f"] += 1
-                f, g = self._f(*self._args(z, p))
-                cache["fz"], cache["fv"] = k, (float(f), np.asarray(g).ravel())
+                f, g = self._f(*self._args(to_z(y), p))
+                cache["fz"], cache["fv"] = key, (float(f), to_y_jac(np.asarray(g).ravel()))
             return cache["fv"]
 
         def make(fun, tag):
-            def val(z):
-                k = z.tobytes()
-                if cache.get(tag) != k:
-                    c, J = fun(*self._args(z, p))
+            def val(y):
+                key = y.tobytes()
+                if cache.get(tag) != key:
+                    c, J = fun(*self._args(to_z(y), p))
                     if tag == "gi":
                         counts["j"] += 1
-                    cache[tag], cache[tag + "v"] = k, (np.asarray(c).ravel(), np.asarray(J))
+                    cache[tag], cache[tag + "v"] = key, (np.asarray(c).ravel(), to_y_jac(np.asarray(J)))
                 return cache[tag + "v"]
-            return (lambda z: val(z)[0]), (lambda z: val(z)[1])
+            return (lambda y: val(y)[0]), (lambda y: val(y)[1])
 
         cons = []
         if self.ni:
@@ -256,15 +294,19 @@ class NLP:
         if self.ne:
             fe, je = make(self._ge, "ge")
             cons.append({"type": "eq", "fun": fe, "jac": je})
+        y0 = z0.copy()
+        y0[:k] = 0.0
+        lby, uby = lb.copy(), ub.copy()
         bounds = None if lbz is None and ubz is None else list(zip(
-            [None if not np.isfinite(v) else v for v in lb], [None if not np.isfinite(v) else v for v in ub]))
+            [None if not np.isfinite(v) else v for v in lby], [None if not np.isfinite(v) else v for v in uby]))
         tic = time.perf_counter()
         with warnings.catch_warnings(), single_thread_blas():
             warnings.simplefilter("ignore", RuntimeWarning)
-            r = minimize(lambda z: fg(z)[0], z0, jac=lambda z: fg(z)[1], method="SLSQP", bounds=bounds,
+            r = minimize(lambda y: fg(y)[0], y0, jac=lambda y: fg(y)[1], method="SLSQP", bounds=bounds,
                          constraints=cons, options={"ftol": options.ftol, "maxiter": options.maxiter})
         wall = time.perf_counter() - tic
-        z = np.clip(np.asarray(r.x, float), lb, ub)
+        y = np.asarray(r.x, float)
+        z = np.clip(to_z(y), lb, ub) if np.all(np.isfinite(y)) else z0
         if not np.all(np.isfinite(z)):
             z = z0
         f, _, ci, _, ce, _ = self.evaluate(z, p)

@@ -283,14 +283,10 @@ def summary(res: TrajectoryResult) -> dict:
 
 def series(flight, step: int = 1) -> dict:
     """Time histories of a :class:`~lvlib.dynamics.FlightState3` as lists (every ``step``-th sample)."""
-    s = slice(None, None, step)
-    out = {k: np.asarray(getattr(flight, k))[s].tolist() for k in
-           ("t", "theta", "psi", "alpha", "beta", "q", "qalpha", "mach")}
-    out["r"] = np.asarray(flight.r)[s].tolist()
-    out["v"] = np.asarray(flight.v)[s].tolist()
-    if len(out["t"]) and out["t"][-1] != float(flight.t[-1]):
-        for k in ("t", "theta", "psi", "alpha", "beta", "q", "qalpha", "mach"):
-            out[k].append(float(np.asarray(getattr(flight, k))[-1]))
-        out["r"].append(np.asarray(flight.r)[-1].tolist())
-        out["v"].append(np.asarray(flight.v)[-1].tolist())
+    n = len(flight.t)
+    idx = np.unique(np.r_[np.arange(0, n, step), n - 1])
+    rnd = lambda a: np.vectorize(lambda x: float(f"{x:.7g}"), otypes=[float])(np.asarray(a)[idx]).tolist()
+    out = {k: rnd(getattr(flight, k)) for k in ("t", "theta", "psi", "alpha", "beta", "q", "qalpha", "mach")}
+    out["r"] = rnd(flight.r)
+    out["v"] = rnd(flight.v)
     return out

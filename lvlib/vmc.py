@@ -221,10 +221,11 @@ def prey_cubic(bc: Boundary, t):
 
 
 def _node_function(sc, consistency: str):
-    """CasADi function of one node: ``(t, r, rdot, rddot) -> (theta, psi, (Q alpha_T)^2, res, sarg, axg)``.
+    """CasADi function of one node: ``(t, r, rdot, rddot) -> (theta, psi, (Q alpha_T)^2, res, sarg, axg, h)``.
 
     Guidance inversion eq. 3.22-3.23, load in (kPa rad)^2, consistency residual ``res`` [m/s^2]
-    (eq. 3.24-3.27 or the exact norm form), ``sarg = -m Z''/f_x`` (= sin theta) and ``(X'' + g)/g``.
+    (eq. 3.24-3.27 or the exact norm form), ``sarg = -m Z''/f_x`` (= sin theta), ``(X'' + g)/g`` and the
+    altitude in km.
     """
     import casadi as ca
 
@@ -257,7 +258,7 @@ def _node_function(sc, consistency: str):
         res = vdot - vdot_d
     else:
         res = ca.sqrt(axg**2 + a[1] ** 2 + a[2] ** 2) - fx / m
-    return ca.Function("vmc_node", [t, r, vv, a], [th, ps, qa2, res, sarg, axg / g])
+    return ca.Function("vmc_node", [t, r, vv, a], [th, ps, qa2, res, sarg, axg / g, r[0] / 1e3])
 
 
 def _smooth_modes(tau, n_modes: int, T: float):
@@ -369,22 +370,47 @@ class VMCProblem:
         RA = ca.repmat(xr.T, n, 1) + vv * REL                                   # eq. 3.19
         VA = vdv * REL + vv * XPd                                               # eq. 3.20
         AA = vddv * REL + 2 * vdv * XPd + vv * XPdd                             # eq. 3.21
-        outs = fnode.map(n)(ca.DM(self.t).T, RA.T, VA.T, AA.T)
-        theta, psi, qa2, res, sarg, axg = (ca.vec(o) for o in outs)
+        # node outputs y_k and their Jacobians w.r.t. the node's (r, rdot, rddot), one mapped call
+        rva = ca.SX.sym("rva", 9)
+        tt = ca.SX.sym("t")
+        yk = ca.vertcat(*fnode(tt, rva[0:3], rva[3:6], rva[6:9]))
+        fj = ca.Function("vmc_node_jac", [tt, rva], [yk, ca.jacobian(yk, rva)])
+        Y, JY = fj.map(n)(ca.DM(self.t).T, ca.horzcat(RA, VA, AA).T)           # 6 x n, 6 x 9n
+        NY = 7
+        theta, psi, qa2, res, sarg, axg, alt = (Y[i, :].T for i in range(NY))
+        # chain rule to the free PCP values: the path is bilinear in v and (x_r, prey), so
+        # d(path_k)/du is assembled in closed form (AD through the whole graph is ~3x costlier)
+        PvM, D1P, D2P = ca.DM(Pv), ca.DM(D1 @ Pv), ca.DM(D2 @ Pv)
+        Jrows = []
+        for k in range(n):
+            relk, xpdk, xpddk = REL[k, :].T, XPd[k, :].T, XPdd[k, :].T
+            dRA = relk @ PvM[k, :]
+            dVA = relk @ D1P[k, :] + xpdk @ PvM[k, :]
+            dAA = relk @ D2P[k, :] + 2 * xpdk @ D1P[k, :] + xpddk @ PvM[k, :]
+            Jrows.append(JY[:, 9 * k:9 * k + 9] @ ca.vertcat(dRA, dVA, dAA))    # 6 x nu
+        Jy = ca.vertcat(*[ca.vertcat(*[Jrows[k][i, :] for k in range(n)]) for i in range(NY)])  # 7n x nu
         tol = options.vdot_tol
         b0 = sc.mission.theta0_max
         smax = float(np.sin(options.theta_max))
-        # constraints of eq. 3.43, each scaled to O(1), as c(u, p) >= 0
-        cons = {
-            "vdot_hi": (tol - res) / tol,                       # eq. 3.33
-            "vdot_lo": (tol + res) / tol,
-            "theta0": ca.vertcat(b0 - theta[0], b0 + theta[0]) / b0,   # eq. 3.34
-            "psi0": ca.vertcat(b0 - psi[0], b0 + psi[0]) / b0,         # eq. 3.35
-            "theta": ca.vertcat(smax - sarg, smax + sarg),             # eq. 3.36 as |sin theta| <= sin(theta_max)
-            "psi": axg - 1e-3,                                         # eq. 3.37: X'' + g > 0
-        }
-        if options.qalpha_limit:
-            cons["qalpha"] = 1.0 - qa2 / (sc.mission.qalpha_max / _QS) ** 2
+        # constraints of eq. 3.43, each scaled to O(1), as c(u, p) >= 0; affine in the node outputs
+        def make_cons(theta, psi, qa2, res, sarg, axg, alt):
+            cons = {
+                "vdot_hi": (tol - res) / tol,                              # eq. 3.33
+                "vdot_lo": (tol + res) / tol,
+                "theta0": ca.vertcat(b0 - theta[0], b0 + theta[0]) / b0,   # eq. 3.34
+                "psi0": ca.vertcat(b0 - psi[0], b0 + psi[0]) / b0,         # eq. 3.35
+                "theta": ca.vertcat(smax - sarg, smax + sarg),             # eq. 3.36 as |sin theta| <= sin(theta_max)
+                "psi": axg - 1e-3,                                         # eq. 3.37: X'' + g > 0
+                "altitude": alt[1:],                                       # stay above ground (the model's range)
+            }
+            if options.qalpha_limit:
+                cons["qalpha"] = 1.0 - qa2 / (sc.mission.qalpha_max / _QS) ** 2
+            return cons
+
+        cons = make_cons(theta, psi, qa2, res, sarg, axg, alt)
+        ysym = ca.SX.sym("y", NY * n)
+        gy = ca.vertcat(*make_cons(*(ysym[i * n:(i + 1) * n] for i in range(NY))).values())
+        L = np.asarray(ca.evalf(ca.jacobian(gy, ysym)))     # gvec = c0 + L y: its Jacobian is L Jy
         self.cons_names = list(cons)
         self.cons_slices = {}
         i0 = 0
@@ -393,6 +419,8 @@ class VMCProblem:
             i0 += c.shape[0]
         gvec = ca.vertcat(*cons.values())
         self.n_cons = int(gvec.shape[0])
+        Jg_u = ca.DM(ca.Sparsity.dense(*L.shape), L.ravel(order="F")) @ Jy
+        Jq_u = Jy[2 * n:3 * n, :]
         tol_scale = np.ones(self.n_cons)
         tol_scale[self.cons_slices["vdot_hi"]] = tol_scale[self.cons_slices["vdot_lo"]] = tol
         self._g_unit = tol_scale                       # multiply a scaled row by this for physical units
@@ -401,23 +429,24 @@ class VMCProblem:
         # its least-infeasible path (the point where the constraint correction linearizes)
         sig = SYM.sym("sigma")
         epi = S - qa2                                   # epigraph of eq. 3.32 in squared form
-        # preconditioned variables: v_free = v_ref + A w, where A whitens the constraint Jacobian at
-        # the start point (A = V Sigma^-1 from its SVD, see precondition()): one unit of w changes
-        # the scaled constraints by O(1).  Plain v is badly scaled (sensitivities 1e3-1e5 per unit
-        # of v, amplified by D^2 near the clustered end nodes) and SLSQP's BFGS then needs 100+
-        # iterations.  v_ref and A are NLP parameters: no recompilation.
-        w = SYM.sym("w", nu)
-        vref = SYM.sym("vref", nu)
-        Amat = SYM.sym("A", nu, nu)
-        u_of_w = vref + Amat @ w
-        epi_w, g_w = ca.substitute([epi, gvec], [u], [u_of_w])
+        # preconditioned variables: SLSQP iterates on w with v_free = u0 + A w, where A whitens the
+        # constraint Jacobian at the start point (A = V Sigma^-1 from its SVD, see precondition()):
+        # one unit of w changes the scaled constraints by O(1).  Plain v is badly scaled
+        # (sensitivities 1e3-1e5 per unit of v, amplified by D^2 near the clustered end nodes) and
+        # SLSQP's BFGS then needs 100+ iterations.  The transformation is applied by lvlib.sqp in
+        # NumPy (NLP.solve(precondition=A)): no recompilation per subspace.
         lo, hi = options.v_bounds
-        vbox = ca.vertcat(u_of_w - lo, hi - u_of_w)
-        z = ca.vertcat(w, S, sig)
-        pfull = ca.vertcat(p, vref, ca.vec(Amat))
-        self.nlp = NLP(z, S + options.elastic_penalty * sig, c_ineq=[epi_w, g_w + sig, vbox], p=pfull,
-                       name=f"vmc{N}", expand=options.expand)
-        self._jac_u = ca.Function("vmc_jac_u", [u, p], [ca.jacobian(gvec, u)])
+        vbox = ca.vertcat(u - lo, hi - u)
+        z = ca.vertcat(u, S, sig)
+        m = self.n_cons
+        I = ca.DM.eye(nu)
+        Jz = ca.vertcat(ca.horzcat(-Jq_u, ca.DM.ones(n, 1), ca.DM.zeros(n, 1)),
+                        ca.horzcat(Jg_u, ca.DM.zeros(m, 1), ca.DM.ones(m, 1)),
+                        ca.horzcat(I, ca.DM.zeros(nu, 2)),
+                        ca.horzcat(-I, ca.DM.zeros(nu, 2)))
+        self.nlp = NLP(z, S + options.elastic_penalty * sig, c_ineq=[epi, gvec + sig, vbox], p=p,
+                       name=f"vmc{N}", expand=options.expand, jac_ineq=Jz)
+        self._jac_u = ca.Function("vmc_jac_u", [u, p], [Jg_u])
         X = ca.vertcat(u, p)
         self._cons_fun = ca.Function("vmc_cons", [u, p], [gvec, ca.jacobian(gvec, X)])
         self._path_fun = ca.Function("vmc_path", [u, p], [ca.horzcat(RA, VA, AA), theta, psi, qa2, res, v])
@@ -474,10 +503,9 @@ class VMCProblem:
         S0 = float(np.max((qa / _QS) ** 2)) if np.all(np.isfinite(qa)) else 1.0
         A = self.precondition(u0, sub)
         lb = np.concatenate([np.full(self.nu, -np.inf), [0.0, 0.0]])
-        z0 = np.concatenate([np.zeros(self.nu), [S0, max(self.violation(u0, sub), 0.0)]])
-        pfull = np.concatenate([sub.vector(), u0, A.ravel(order="F")])
-        r = self.nlp.solve(z0, lb, None, p=pfull, options=self.options.sqp)
-        u, S = u0 + A @ r.z[:self.nu], float(r.z[self.nu])
+        z0 = np.concatenate([u0, [S0, max(self.violation(u0, sub), 0.0)]])
+        r = self.nlp.solve(z0, lb, None, p=sub.vector(), options=self.options.sqp, precondition=A)
+        u, S = r.z[:self.nu], float(r.z[self.nu])
         viol = self.violation(u, sub)
         if not np.isfinite(viol):  # pragma: no cover - defensive
             u, viol = u0, self.violation(u0, sub)
@@ -492,7 +520,10 @@ class VMCProblem:
                success: bool | None = None, message: str | None = None) -> TrajectoryResult:
         """Package a subspace solution as a :class:`~lvlib.trajectory.TrajectoryResult` (+ re-integration)."""
         P = self.path(sol.u, sol.subspace)
-        nodal = evaluate3(self.sc, P["t"], P["r"], P["v"], P["theta"], P["psi"])
+        r_eval = P["r"].copy()
+        out_of_range = bool(np.any(r_eval[:, 0] < 0.0) or np.any(r_eval[:, 0] > 86e3))
+        r_eval[:, 0] = np.clip(r_eval[:, 0], 0.0, 86e3)      # (only an infeasible path leaves the range)
+        nodal = evaluate3(self.sc, P["t"], r_eval, P["v"], P["theta"], P["psi"])
         guid = Guidance(P["t"], P["theta"], P["psi"], kind=self.options.interp)
         rei = None
         if self.options.reintegrate and self.bc.same_as(self.sc):
@@ -500,7 +531,7 @@ class VMCProblem:
                 rei = reintegrate(self.sc, guid)
             except (ValueError, RuntimeError):
                 rei = None
-        ok = sol.success if success is None else success
+        ok = (sol.success if success is None else success) and not out_of_range
         c, _ = self.constraints(sol.u, sol.subspace)
         viol_phys = {name: float(max(0.0, np.max(-c[s] * self._g_unit[s]))) for name, s in self.cons_slices.items()}
         inf = dict(subspace=sol.subspace, u=sol.u, pcp=P["pcp"], path_accel=P["a"], consistency=P["res"],

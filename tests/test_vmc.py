@@ -144,3 +144,49 @@ def test_sqp_solver_equality_inequality_and_infeasible():
     assert not rb.success and rb.violation > 1.0
     with pytest.raises(ValueError):
         nlp.solve([0.0])
+
+
+def _data(name):
+    import json
+    from pathlib import Path
+
+    p = Path(__file__).resolve().parents[1] / "data" / name
+    if not p.exists():
+        pytest.skip(f"{name} not computed")
+    return json.loads(p.read_text())
+
+
+def test_table33_data_feasible_and_recomputable():
+    from lvlib.svmc import VARIANTS, summary, svmc_from_problem
+
+    t = _data("vmc_table33.json")
+    for variant in ("published", "consistent"):
+        for c in ("1", "2", "3", "4"):
+            for N in ("5", "10", "15", "20"):
+                assert t["svmc"][variant][c][N]["success"], (variant, c, N)
+    for c in ("1", "2", "3", "4"):
+        assert t["reference"][c]["success"]
+    # a cheap cell recomputed: published configuration, case 1, N = 5
+    vopt, copt = VARIANTS["published"]
+    res = svmc_from_problem(VMCProblem(default_scenario(1), 5, vopt), options=copt)
+    s, ref = summary(res), t["svmc"]["published"]["1"]["5"]
+    assert s["success"]
+    assert s["cost_nodal"] == pytest.approx(ref["cost_nodal"], rel=0.02)
+    assert s["cost_reint"] == pytest.approx(ref["cost_reint"], rel=0.05)
+
+
+def test_perturbation_data_recomputable():
+    import importlib.util
+    from pathlib import Path
+
+    d = _data("vmc_perturbation_published.json")
+    assert len(d["rows"]) >= 100
+    spec = importlib.util.spec_from_file_location(
+        "vmc_perturbation", Path(__file__).resolve().parents[1] / "scripts" / "vmc_perturbation.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    again = mod.run(variant=d["variant"], case=d["case"], N=d["N"], seeds=[0])["rows"][0]
+    row = d["rows"][0]
+    assert again["seed"] == row["seed"] and again["success"] == row["success"]
+    if row["success"]:
+        assert again["cost_nodal"] == pytest.approx(row["cost_nodal"], rel=0.02)
