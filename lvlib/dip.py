@@ -33,6 +33,7 @@ __all__ = ["DIPOptions", "solve_dip", "TERMINAL_POS_TOL", "TERMINAL_VEL_TOL"]
 
 _XS = np.array([1e4, 1e4, 1e4, 1e3, 1e3, 1e3])   # terminal-constraint scaling: 10 km, 1 km/s
 _QS = 1e3                                          # cost scaling: kPa rad
+_EXPAND = False   # expanding the MX graph to SX costs 4-7 s of build time for a small evaluation gain
 _HALF = np.pi / 2 - 1e-3                           # eq. 3.36-3.37, open interval
 
 #: re-integrated terminal tolerances for "meets Table 3.2" (the reference optimizer's)
@@ -48,11 +49,13 @@ class DIPOptions:
     ----------
     step : largest RK4 step [s]; each node interval is split into ``ceil(dt_node / step)`` steps
     theta0_bound : impose ``|theta(t_0)|, |psi(t_0)| <= theta0_max`` (eq. 3.34-3.35)
+    qalpha_limit : also require max Q alpha_T <= the scenario's qalpha_max (Table 3.1), as VMC does
     reintegrate : fly the solution through eq. 3.18 with the adaptive integrator afterwards
     """
 
     step: float = 1.0
     theta0_bound: bool = True
+    qalpha_limit: bool = True
     reintegrate: bool = True
 
     def __post_init__(self):
@@ -141,7 +144,8 @@ def build_dip_nlp(sc, n_nodes: int, options: DIPOptions = DIPOptions()):
     c_ineq = S - qa                                   # epigraph of eq. 3.50: (Q alpha_T)^2 <= s
     w = ca.vertcat(TH, PS, S)
     lbx = np.concatenate([np.full(2 * N, -_HALF), [0.0]])
-    ubx = np.concatenate([np.full(2 * N, _HALF), [np.inf]])
+    ubx = np.concatenate([np.full(2 * N, _HALF),
+                          [(sc.mission.qalpha_max / _QS) ** 2 if options.qalpha_limit else np.inf]])
     if options.theta0_bound:
         b0 = sc.mission.theta0_max
         for i in (0, N):
@@ -196,8 +200,8 @@ def solve_dip(sc, n_nodes: int, options: DIPOptions = DIPOptions(), guess=None,
         s0 = float(np.max(evaluate3(sc, tg, Xg0[:, :3], Xg0[:, 3:], thg0, psg0).qalpha) / _QS) ** 2
     except ValueError:
         s0 = 1.0
-    w0 = np.concatenate([th0, ps0, [s0]])
-    problem = NLP(nlp["z"], nlp["f"], c_ineq=nlp["c_ineq"], c_eq=nlp["c_eq"], name="dip")
+    w0 = np.concatenate([th0, ps0, [min(s0, nlp["ubz"][-1])]])
+    problem = NLP(nlp["z"], nlp["f"], c_ineq=nlp["c_ineq"], c_eq=nlp["c_eq"], name=f"dip{N}", expand=_EXPAND)
     sol = problem.solve(w0, nlp["lbz"], nlp["ubz"], options=sqp_options or SQPOptions())
     wall = time.perf_counter() - tic
     return _result(sc, nlp, sol, wall, options.reintegrate, fstates)

@@ -1,0 +1,73 @@
+"""Direct input programming (eq. 3.49-3.51): terminal conditions, constraints, bad input, failure."""
+import numpy as np
+import pytest
+
+from lvlib.dip import TERMINAL_POS_TOL, TERMINAL_VEL_TOL, DIPOptions, build_dip_nlp, solve_dip
+from lvlib.scenario import default_scenario
+from lvlib.sqp import SQPOptions
+
+
+@pytest.fixture(scope="module")
+def sc1():
+    return default_scenario(1)
+
+
+@pytest.fixture(scope="module")
+def dip6(sc1):
+    return solve_dip(sc1, 6)
+
+
+def test_dip_meets_terminal_conditions_nodal_and_reintegrated(dip6):
+    r = dip6
+    assert r.success, r.message
+    # nodal: the RK4 shooting integration the optimizer saw (equality constraints, scaled 10 km, 1 km/s)
+    assert r.info["nodal_pos_error"] < 0.1 and r.info["nodal_vel_error"] < 1e-3
+    # re-integrated with the adaptive integrator: only the RK4 discretization error remains
+    pos, vel = r.terminal_errors
+    assert pos < TERMINAL_POS_TOL and vel < TERMINAL_VEL_TOL
+    assert pos < 5.0 and vel < 0.05
+    assert r.info["terminal_ok"]
+
+
+def test_dip_constraints_and_cost(dip6, sc1):
+    r = dip6
+    th, ps = r.guidance.theta, r.guidance.psi
+    assert abs(th[0]) <= sc1.mission.theta0_max + 1e-9           # eq. 3.34
+    assert np.all(np.abs(th) < np.pi / 2)                         # eq. 3.51
+    assert np.all(np.abs(ps) < np.pi / 2) and abs(ps[0]) <= sc1.mission.theta0_max + 1e-9
+    # (no cross wind, yet psi = 0 is only a saddle: yawing out and back dumps surplus energy, see
+    # lvlib.reference; DIP does not impose psi = 0, so no symmetry assertion here)
+    assert r.cost_nodal <= sc1.mission.qalpha_max * (1 + 1e-6)    # Table 3.1 limit (as VMC)
+    # the epigraph variable is the nodal maximum, and the flown program costs the same to 1 %
+    assert r.info["epigraph_cost"] == pytest.approx(r.cost_nodal, rel=1e-5)
+    assert r.cost_reintegrated == pytest.approx(r.cost_nodal, rel=0.01)
+    assert r.n_nodes == 6 and len(r.guidance.t_nodes) == 6
+
+
+def test_dip_grid_contains_the_nodes(sc1):
+    nlp = build_dip_nlp(sc1, 6, DIPOptions(step=2.0))
+    tg, tn = nlp["t_grid"], nlp["t_nodes"]
+    assert np.all(np.diff(tg) <= 2.0 + 1e-12)
+    assert np.allclose(tg[:: nlp["substeps"]], tn)
+    assert tg[0] == sc1.t0 and tg[-1] == sc1.tf
+
+
+@pytest.mark.parametrize("n", [3, 0, -2, 4.5, True, "5"])
+def test_dip_rejects_bad_node_counts(sc1, n):
+    with pytest.raises(ValueError):
+        solve_dip(sc1, n)
+
+
+def test_dip_rejects_bad_input(sc1):
+    with pytest.raises(ValueError):
+        DIPOptions(step=0.0)
+    with pytest.raises(ValueError):
+        DIPOptions(step=float("nan"))
+    with pytest.raises(ValueError):
+        solve_dip(sc1, 5, guess=(np.zeros(4), np.zeros(5)))
+
+
+def test_dip_nonconvergence_is_reported(sc1):
+    r = solve_dip(sc1, 5, DIPOptions(reintegrate=False), sqp_options=SQPOptions(maxiter=2))
+    assert not r.success
+    assert r.reintegration is None and np.isnan(r.cost_reintegrated)
