@@ -142,10 +142,11 @@ def build_dip_nlp(sc, n_nodes: int, options: DIPOptions = DIPOptions()):
     xf = ca.DM(np.concatenate([sc.r_f, sc.v_f]))
     c_eq = (X[-1] - xf) / ca.DM(_XS)                  # eq. 3.51, terminal conditions
     c_ineq = S - qa                                   # epigraph of eq. 3.50: (Q alpha_T)^2 <= s
+    if options.qalpha_limit:                          # Table 3.1, one row per point (as lvlib.vmc)
+        c_ineq = ca.vertcat(c_ineq, 1.0 - qa / (sc.mission.qalpha_max / _QS) ** 2)
     w = ca.vertcat(TH, PS, S)
     lbx = np.concatenate([np.full(2 * N, -_HALF), [0.0]])
-    ubx = np.concatenate([np.full(2 * N, _HALF),
-                          [(sc.mission.qalpha_max / _QS) ** 2 if options.qalpha_limit else np.inf]])
+    ubx = np.concatenate([np.full(2 * N, _HALF), [np.inf]])
     if options.theta0_bound:
         b0 = sc.mission.theta0_max
         for i in (0, N):
@@ -200,7 +201,7 @@ def solve_dip(sc, n_nodes: int, options: DIPOptions = DIPOptions(), guess=None,
         s0 = float(np.max(evaluate3(sc, tg, Xg0[:, :3], Xg0[:, 3:], thg0, psg0).qalpha) / _QS) ** 2
     except ValueError:
         s0 = 1.0
-    w0 = np.concatenate([th0, ps0, [min(s0, nlp["ubz"][-1])]])
+    w0 = np.concatenate([th0, ps0, [s0]])
     problem = NLP(nlp["z"], nlp["f"], c_ineq=nlp["c_ineq"], c_eq=nlp["c_eq"], name=f"dip{N}", expand=_EXPAND)
     sol = problem.solve(w0, nlp["lbz"], nlp["ubz"], options=sqp_options or SQPOptions())
     wall = time.perf_counter() - tic

@@ -174,6 +174,8 @@ def build_psm_nlp(sc, n_nodes: int, options: PSMOptions = PSMOptions()):
     if options.theta0_bound:
         b0 = sc.mission.theta0_max
         c_ineq += [b0 - TH[0], b0 + TH[0], b0 - PS[0], b0 + PS[0]]        # eq. 3.34-3.35
+    if options.qalpha_limit:                                 # Table 3.1, one row per node (as lvlib.vmc)
+        c_ineq.append(1.0 - QA.T / (sc.mission.qalpha_max / _QS) ** 2)
     lbu = np.full(3 * N, -np.inf)
     ubu = np.full(3 * N, np.inf)
     # a box that keeps SLSQP's iterates inside the model's range (not active at the solutions)
@@ -221,9 +223,9 @@ def solve_psm(sc, n_nodes: int, options: PSMOptions = PSMOptions(), guess=None,
     qa0 = np.asarray(fout(u0)[4]).ravel()
     S0 = float(np.max(qa0)) if np.all(np.isfinite(qa0)) else 1.0
     lbz = np.concatenate([nlp["lbu"], [0.0]])
-    ubz = np.concatenate([nlp["ubu"], [(sc.mission.qalpha_max / _QS) ** 2 if options.qalpha_limit else np.inf]])
+    ubz = np.concatenate([nlp["ubu"], [np.inf]])
     problem = NLP(ca.vertcat(U, S), S, c_ineq=nlp["c_ineq"], c_eq=nlp["c_eq"], name=f"psm{N}", expand=True)
-    sol = problem.solve(np.concatenate([u0, [min(S0, ubz[-1])]]), lbz, ubz, options=sqp_options or SQPOptions())
+    sol = problem.solve(np.concatenate([u0, [S0]]), lbz, ubz, options=sqp_options or SQPOptions())
     u_opt = sol.z[:nu]
     wall = time.perf_counter() - tic
 
