@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
+import gc
 import multiprocessing as mp
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -53,6 +54,7 @@ __all__ = [
     "tzw_formula",
     "hinf_norm",
     "blas_threads",
+    "siso_freqresp",
 ]
 
 
@@ -423,6 +425,7 @@ def _gamma_iteration(P_abcd, ncon: int, nmeas: int, settings: HinfSettings):
 
 
 def _child(conn, fn, args):
+    gc.disable()          # a collection would touch every inherited object (copy-on-write)
     for setter in _openblas_libs():           # single-threaded BLAS in the child (see blas_threads)
         setter(1)
     try:
@@ -627,12 +630,24 @@ def tzw_formula(G: control.LTI, K_r: control.LTI, K_y: control.LTI, weights: Wei
     numpy.ndarray
         Complex array of shape ``(nz, 2, len(omega))``.
     """
-    s = 1j * np.asarray(omega, float)
-    g, kr, ky = (np.ravel(sys(s)) for sys in (G, K_r, K_y))
-    wp, wu, m = (np.ravel(sys(s)) for sys in (weights.W_p, weights.W_u, weights.M))
+    w = np.asarray(omega, float).ravel()
+    g, kr, ky = (siso_freqresp(sys, w) for sys in (G, K_r, K_y))
+    wp, wu, m = (siso_freqresp(sys, w) for sys in (weights.W_p, weights.W_u, weights.M))
     S = 1.0 / (1.0 - g * ky)
     rows = [[wp * (S * g * kr - m), wp * S], [wu * S * kr, wu * ky * S]]
     if weights.W_T is not None:
-        wt = np.ravel(weights.W_T(s))
+        wt = siso_freqresp(weights.W_T, w)
         rows.append([wt * S * g * kr, wt * S])
     return np.array(rows)
+
+
+def siso_freqresp(sys: control.LTI, omega: np.ndarray) -> np.ndarray:
+    """``sys(j omega)`` of a SISO system for many frequencies (rad/s), vectorized.
+
+    Uses :func:`lvlib.margins.ss_freqresp` on a state-space realization; much faster than
+    ``sys(1j * omega)`` for thousands of frequencies.
+    """
+    from lvlib.margins import ss_freqresp
+
+    A, B, C, D = _abcd(sys)
+    return ss_freqresp(A, B, C, D, np.asarray(omega, float).ravel())[:, 0, 0]

@@ -26,6 +26,7 @@ import control
 import numpy as np
 
 from lvlib.flexplant import PlantParams, plant
+from lvlib.uncertainty import sample_uniform
 from lvlib.hinf import HINF_SETTINGS, HinfResult, HinfSettings, TwoDofDesign, _abcd, \
     hinfsyn_bounded, split_controller
 from lvlib.weights import (check_weight, control_weight, performance_weight_1, weight_set_1,
@@ -46,6 +47,8 @@ __all__ = [
     "comparison_designs",
     "SampledWorst",
     "sampled_worst",
+    "WorstOfSamples",
+    "worst_of_samples",
     "MuSummary",
     "mu_summary",
 ]
@@ -341,6 +344,59 @@ def sampled_worst(params: PlantParams, K: control.StateSpace, n: int = 10_000,
     else:
         w = (float("nan"),) * 3
     return SampledWorst(n, seed, int(uns.sum()), fr, *w)
+
+
+@dataclass(frozen=True)
+class WorstOfSamples:
+    """Exact worst-case margins over a small sample set (Table 4.2's "worst case from 50").
+
+    Attributes
+    ----------
+    n, seed
+        Number of samples and seed of :func:`lvlib.uncertainty.sample_uniform`.
+    n_unstable
+        Unstable closed loops.
+    worst_grm_db, worst_gm_db, worst_pm_deg
+        Worst margins (dB, dB, deg) by :func:`lvlib.margins.loop_margins`; an unstable sample
+        contributes the margins of its nearest stable gain window (GM < 0 dB).
+    n_exact
+        Number of samples whose margins were computed exactly.
+    """
+
+    n: int
+    seed: int
+    n_unstable: int
+    worst_grm_db: float
+    worst_gm_db: float
+    worst_pm_deg: float
+    n_exact: int
+
+
+def worst_of_samples(params: PlantParams, K: control.StateSpace, n: int = 50, seed: int = 2018,
+                     n_check: int = 3) -> WorstOfSamples:
+    """Worst exact margins of ``n`` seeded samples, screened by grid margins.
+
+    Same result as :func:`lvlib.montecarlo.sample_margins` (exact margins of every sample)
+    up to the grid accuracy of the screening (~0.01 dB / 0.1 deg), at a fraction of the
+    cost: the stable samples are screened with :func:`lvlib.montecarlo.grid_margins`; exact
+    margins are computed for every unstable sample and for the ``n_check`` worst stable
+    samples of each column.
+    """
+    from lvlib import montecarlo as mc
+
+    d = sample_uniform(n, seed)
+    st = mc.stability_map(params, K, delta=d)
+    stable = ~st.unstable
+    cand = set(np.nonzero(~stable)[0].tolist())
+    if stable.any():
+        g = mc.grid_margins(params, K, d, stable)
+        for col, sign in ((g.grm_db, -1.0), (g.gm_db, 1.0), (g.pm_deg, 1.0)):
+            key = np.where(stable, sign * col, np.inf)
+            cand.update(np.argsort(key)[:n_check].tolist())
+    idx = np.array(sorted(cand), dtype=int)
+    sm = mc.sample_margins(params, K, delta=d[idx])
+    return WorstOfSamples(n, seed, int((~stable).sum()), sm.worst_grm_db, sm.worst_gm_db,
+                          sm.worst_pm_deg, int(idx.size))
 
 
 @dataclass(frozen=True)

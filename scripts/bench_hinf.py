@@ -3,6 +3,14 @@
 Usage::
 
     .venv/bin/python scripts/bench_hinf.py [--repeat 7]
+    .venv/bin/python scripts/bench_hinf.py --precompute data/hinf_robustness.json
+
+``--precompute`` also runs the slow part of Table 4.2 that the chapter
+(``book/04b_hinf_control.ipynb``) reads instead of recomputing: for every design of
+:func:`lvlib.twoloop.comparison_designs`, the grid margins of 10^4 seeded samples
+(:func:`lvlib.twoloop.sampled_worst`, ~30 s each) and the mixed-mu bounds
+(:func:`lvlib.twoloop.mu_summary`, 10-20 s each); about 5 minutes in total.  The file
+stores the nominal margins as well, so the chapter can detect stale data.
 
 Times, per design, the whole :func:`lvlib.hinf.design_2dof` call (generalized plant,
 SB10AD pre-checks, bracketing + bisection of gamma with SB10AD in a forked child, the
@@ -13,16 +21,23 @@ it also times one :func:`control.hinfsyn` call (gamma iteration from 1e100) per 
 from __future__ import annotations
 
 import argparse
+import json
+import os
+import pathlib
 import statistics
+import subprocess
 import time
 
 import control
+import numpy as np
 
 from lvlib import lqg
 from lvlib.flexplant import plant
 from lvlib.hinf import blas_threads, design_2dof, generalized_plant
 from lvlib.report import print_table
-from lvlib.twoloop import design_two_loop
+from lvlib.flexplant import PlantParams
+from lvlib.margins import loop_margins
+from lvlib.twoloop import comparison_designs, design_two_loop, mu_summary, sampled_worst
 from lvlib.weights import weight_set_1, weight_set_2
 
 
@@ -36,11 +51,57 @@ def _time(fn, repeat: int) -> tuple[float, float, object]:
     return statistics.median(ts), min(ts), out
 
 
+def _sig(x: float, digits: int = 6) -> float | None:
+    x = float(x)
+    return None if not np.isfinite(x) else float(f"{x:.{digits}g}")
+
+
+def precompute(path: pathlib.Path, n: int = 10_000, seed: int = 4) -> None:
+    """Write the 10^4-sample worst margins and the mu bounds of every Table 4.2 design."""
+    params = PlantParams()
+    G = plant(params)
+    try:
+        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
+                                text=True, check=False).stdout.strip()
+    except OSError:
+        commit = ""
+    out = {"meta": {"script": "scripts/bench_hinf.py --precompute", "commit": commit,
+                    "n_samples": n, "seed": seed, "mu_seed": 0}, "designs": {}}
+    for d in comparison_designs(params):
+        t0 = time.perf_counter()
+        m = loop_margins(-(G * d.K[0, 1]))
+        sw = sampled_worst(params, d.K, n=n, seed=seed)
+        t1 = time.perf_counter()
+        mus = mu_summary(params, d.K)
+        t2 = time.perf_counter()
+        out["designs"][d.name] = {
+            "nominal": [_sig(m.grm_db), _sig(m.gm_db), _sig(m.pm_deg)],
+            "n_unstable": sw.n_unstable,
+            "unstable_freq_range": [_sig(v) for v in sw.unstable_freq_range],
+            "worst_stable": [_sig(sw.worst_grm_db), _sig(sw.worst_gm_db), _sig(sw.worst_pm_deg)],
+            "mu_peak_upper": _sig(mus.peak_upper), "mu_peak_freq": _sig(mus.peak_freq),
+            "mu_grid_peak": _sig(mus.grid_peak), "mu_lower": _sig(mus.lower),
+            "mu_lower_freq": _sig(mus.lower_freq),
+            "mu_lower_delta": [_sig(v, 10) for v in mus.lower_delta],
+            "mu_omega": [_sig(v) for v in mus.omega], "mu_upper": [_sig(v) for v in mus.upper],
+            "seconds": {"samples": round(t1 - t0, 1), "mu": round(t2 - t1, 1)},
+        }
+        print(f"{d.name}: {sw.n_unstable}/{n} unstable, mu in [{mus.lower:.3f}, "
+              f"{mus.peak_upper:.3f}], {t1 - t0:.1f} s + {t2 - t1:.1f} s", flush=True)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(out, indent=1) + "\n")
+    print(f"wrote {path}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=7)
     ap.add_argument("--no-hinfsyn", action="store_true", help="skip the control.hinfsyn timing")
+    ap.add_argument("--precompute", type=pathlib.Path, default=None,
+                    help="also write the 10^4-sample margins and mu bounds to this JSON file")
     args = ap.parse_args()
+    if args.precompute is not None:
+        precompute(args.precompute)
     G = plant()
     K_lqg = -lqg.setpoint_lqg().controller[0, 1]
     cases = [(f"2-DOF {ws.name}", (lambda ws=ws: design_2dof(G, ws)), ws)
@@ -63,7 +124,8 @@ def main() -> None:
     print_table(rows, ["design", "gamma_opt", "order", "SB10AD calls", "median s", "min s",
                        "control.hinfsyn s"],
                 [None, ".4f", "d", "d", ".3f", ".3f", ".3f"],
-                title=f"H-infinity synthesis, {args.repeat} runs after a warm-up (target <= 0.5 s)")
+                title=f"H-infinity synthesis, {args.repeat} runs after a warm-up (target <= 0.5 s); "
+                      f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
 
 
 if __name__ == "__main__":

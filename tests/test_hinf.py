@@ -231,3 +231,25 @@ def test_infeasible_gamma_range_reports():
     settings = HinfSettings(gamma_max=1e-3, gamma_start=1e-4)
     with pytest.raises(RuntimeError, match="admissible"):
         design_2dof(plant(PlantParams()), weight_set_1(), settings=settings)
+
+
+# -- Table 4.2 helpers -------------------------------------------------------------------------
+
+def test_siso_freqresp_matches_call(design):
+    from lvlib.hinf import siso_freqresp
+    w = np.logspace(-2, 3, 200)
+    np.testing.assert_allclose(siso_freqresp(design.K_y, w), np.ravel(design.K_y(1j * w)),
+                               rtol=1e-9)
+
+
+def test_worst_of_samples_equals_exact_margins_of_all(G):
+    from lvlib import montecarlo as mc
+    from lvlib.twoloop import worst_of_samples
+    K = design_2dof(G, weight_set_2(reading="role")).K
+    p = PlantParams()
+    fast = worst_of_samples(p, K, n=20, seed=7)
+    full = mc.sample_margins(p, K, n=20, seed=7)
+    assert fast.n_unstable == full.n_unstable
+    assert fast.worst_grm_db == pytest.approx(full.worst_grm_db, abs=1e-9)
+    assert fast.worst_gm_db == pytest.approx(full.worst_gm_db, abs=1e-9)
+    assert fast.worst_pm_deg == pytest.approx(full.worst_pm_deg, abs=1e-9)
