@@ -14,21 +14,24 @@ LFT and reproduces :func:`lvlib.uncertainty.batch_plant_matrices` to round-off.
 
 Bounds
 ------
-* **Upper bound** (:func:`mu_upper`): the Fan-Tits-Doyle mixed-mu D-G bound of
-  SLICOT AB13MD (``slycot.ab13md``), with every one of the 14 entries a 1x1 *real*
-  block.  AB13MD cannot impose that the two ``omega_i`` copies are equal; treating
-  them as independent enlarges the perturbation set, so the bound stays a valid
-  (possibly conservative) upper bound on the true mu.  Each returned value is
-  *re-certified* from the returned scalings: ``mu_ub = sqrt(lambda_max(D^-1 (M^H D^2 M
-  + j (G M - M^H G)) D^-1))`` (or the complex-mu bound ``min_D sigma(D M D^-1)`` if
-  that is smaller), so the plotted number is a bound whatever the Fortran
-  iteration did.
-* **Lower bound** (:func:`worst_case`): a real perturbation ``delta`` with
-  ``||delta|| = k`` that puts a closed-loop pole on the imaginary axis at ``j w``
-  makes ``I - M(j w) Delta`` singular, hence ``mu(M(j w)) >= 1/k``.  It is found by a
-  search over vertices and random directions (vectorized eigenvalues), bisection on
-  the box scale along each direction, and local maximization of the closed-loop
-  spectral abscissa (analytic eigenvalue gradients) on a shrinking box.
+* **Upper bound** (:func:`mu_upper`, :func:`dg_upper`): the Fan-Tits-Doyle D-G bound
+  for real scalar blocks.  With ``D = T^H T`` and ``G = T^H G^ T`` (``T`` invertible
+  and block diagonal, ``G^`` Hermitian, both commuting with ``Delta``; a full 2x2 block
+  for each repeated ``omega_i I_2``), ``mu <= sqrt(lambda_max(Zh^H Zh + j(G^ Zh - Zh^H G^)))``
+  with ``Zh = T Z T^-1`` holds for *every* scaling.  The scalings are optimized by a
+  BFGS vectorized over all frequencies (analytic gradient of ``lambda_max``) and the
+  value at the final scalings is returned, so the number is a valid bound however
+  well the optimizer converged; the complex-mu bound is used where it is smaller.
+  SLICOT AB13MD (``slycot.ab13md``, ``method="ab13md"``) computes the same family
+  for independent 1x1 real blocks only, and took 0.4-30 s per frequency on the
+  14 x 14 problem here (measured), so it serves only as a cross-check.
+* **Lower bound** (:func:`lower_bound_at`, :func:`worst_case`): a real perturbation
+  with ``max |delta_p| = t`` that puts a closed-loop pole at ``j w`` makes
+  ``I - M(j w) Delta`` singular, hence ``mu(M(j w)) >= 1/t``.  Found by a vertex and
+  random-direction screen with vectorized bisection on the box scale, then
+  ``min t`` subject to "closed-loop eigenvalue at ``j w``" (SLSQP, analytic
+  eigenvalue gradients) at candidate frequencies, then a local search in ``w``.
+  Every point is verified by recomputing the closed-loop eigenvalues.
 
 Robust stability over the whole box holds iff the nominal loop is stable and
 ``mu < 1`` at all frequencies; real mu is discontinuous and its peaks at lightly
@@ -38,8 +41,8 @@ closed-loop pole and around the worst-case frequency (:func:`mu_analysis`).
 Public API
 ----------
 :class:`LFT`, :func:`plant_lft`, :func:`lft_plant_matrices`, :func:`closed_loop_lft`,
-:func:`mu_upper`, :func:`complex_mu_upper`, :class:`WorstCase`, :func:`worst_case`,
-:class:`MuResult`, :func:`mu_analysis`.
+:func:`mu_upper`, :func:`dg_upper`, :func:`complex_mu_upper`, :class:`WorstCase`,
+:func:`lower_bound_at`, :func:`worst_case`, :class:`MuResult`, :func:`mu_analysis`.
 """
 from __future__ import annotations
 
@@ -54,9 +57,9 @@ from scipy.optimize import minimize
 from . import control_params as cp
 from .flexplant import PlantParams, plant_matrices
 from .margins import ss_freqresp
-from .uncertainty import (NPARAM, PARAM_NAMES, batch_plant_matrices, check_delta,
-                          closed_loop_matrices, feedback_matrices, nominal_vector,
-                          relative_ranges, sample_uniform, sample_vertices)
+from .uncertainty import (NPARAM, batch_plant_matrices, closed_loop_matrices,
+                          feedback_matrices, nominal_vector, relative_ranges,
+                          sample_uniform, sample_vertices)
 
 __all__ = ["LFT", "plant_lft", "lft_plant_matrices", "closed_loop_lft", "mu_upper", "dg_upper",
            "complex_mu_upper", "WorstCase", "lower_bound_at", "worst_case", "MuResult",
