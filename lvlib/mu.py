@@ -725,12 +725,16 @@ class MuResult:
 
 def mu_analysis(nominal: PlantParams, controller: control.StateSpace, n_freq: int = 200,
                 w_min: float = 0.1, w_max: float = 300.0, seed: int = 0,
-                ranges: cp.UncertaintyRanges = cp.UNCERTAINTY, iters: int = 60,
-                repeated: bool = True, with_lower: bool = True) -> MuResult:
+                ranges: cp.UncertaintyRanges = cp.UNCERTAINTY, iters: int = 40,
+                iters_refine: int = 25, iters_polish: int = 200, repeated: bool = True,
+                with_lower: bool = True) -> MuResult:
     """Upper bound on a log grid refined near peaks; lower bound by :func:`worst_case`.
 
     ``repeated=True`` uses the repeated-scalar structure of the two ``omega_i`` copies
-    (2x2 D and G blocks); ``False`` treats all 14 entries as independent.
+    (2x2 D and G blocks); ``False`` treats all 14 entries as independent.  ``iters``
+    BFGS iterations on the base grid, ``iters_refine`` on refinement points (which
+    are warm-started from the nearest evaluated frequency), ``iters_polish`` when the
+    highest points are re-optimized at the end (until the maximum is a polished value).
 
     Refinement adds points (i) around every lightly damped closed-loop pole and (ii)
     around the three highest grid points, then zooms in (five rounds of shrinking
@@ -756,7 +760,7 @@ def mu_analysis(nominal: PlantParams, controller: control.StateSpace, n_freq: in
         ws = ws[(ws >= w_min) & (ws <= w_max)]
         wa = np.concatenate(W)
         j = np.argmin(np.abs(np.log(wa)[None, :] - np.log(ws)[:, None]), axis=1)
-        us, ths = mu_upper(M, ws, pairs, iters=iters, theta0=np.concatenate(TH)[j],
+        us, ths = mu_upper(M, ws, pairs, iters=iters_refine, theta0=np.concatenate(TH)[j],
                            return_scalings=True)
         W.append(ws); U.append(us); TH.append(ths)
         return ws, us
@@ -800,7 +804,20 @@ def mu_analysis(nominal: PlantParams, controller: control.StateSpace, n_freq: in
             add(np.array([lower.freq]))
     else:
         lower = WorstCase(np.zeros(NPARAM), np.nan, np.nan, np.nan)
-    w_all, u_all = np.concatenate(W), np.concatenate(U)
+    w_all, u_all, t_all = np.concatenate(W), np.concatenate(U), np.concatenate(TH)
+    # polish: re-optimize the highest points until the maximum is a converged value
+    polished = np.zeros(w_all.size, bool)
+    for _ in range(4):
+        top = [i for i in np.argsort(-u_all) if not polished[i]][:5]
+        if polished[int(np.argmax(u_all))] or not top:
+            break
+        top = np.array(top)
+        up, tp = mu_upper(M, w_all[top], pairs, iters=iters_polish, theta0=t_all[top],
+                          return_scalings=True)
+        better = up < u_all[top]
+        u_all[top] = np.minimum(u_all[top], up)
+        t_all[top[better]] = tp[better]
+        polished[top] = True
     o = np.argsort(w_all)
     w_all, u_all = w_all[o], u_all[o]
     k = int(np.argmax(u_all))

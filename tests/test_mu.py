@@ -74,3 +74,12 @@ def test_mu_rejects_unstable_nominal_loop():
         mu.mu_analysis(P, zero, n_freq=5)
     with pytest.raises(ValueError):
         mu.worst_case(P, D.controller, smax=5.0)
+
+
+def test_mu_analysis_bounds_consistent():
+    r = mu.mu_analysis(P, D.controller, n_freq=40, seed=0)
+    assert r.peak_upper >= r.lower.mu_lower * (1 - 1e-6)  # upper >= lower everywhere
+    assert r.peak_upper >= r.grid_peak
+    assert r.lower.mu_lower > 1 and not r.robustly_stable  # the PI2 design is not robust
+    j = np.argmin(np.abs(r.omega - r.lower.freq))
+    assert r.upper[j] >= r.lower.mu_lower * (1 - 1e-3)
