@@ -170,11 +170,11 @@ def main(repeats: int = 5) -> None:
 
     # PSM N = 20 warm-started from its N = 15 solution (a local-optimum check; not timed)
     r15 = results[("psm", NODES[-2])]
-    t20 = time_nodes(19, sc.t0, sc.tf)
+    t20 = time_nodes(NODES[-1] - 1, sc.t0, sc.tf)
     guess = lagrange_interpolate(r15.nodal.t, r15.nodal.r, t20)
     guess[0], guess[-1] = sc.initial_state[0], sc.r_f
-    w20 = solve_psm(sc, 20, guess=guess)
-    warm = {"N": 20, "from_N": 15, "success": bool(w20.success), "cost_nodal": rnd(w20.cost_nodal, 6),
+    w20 = solve_psm(sc, NODES[-1], guess=guess)
+    warm = {"N": NODES[-1], "from_N": NODES[-2], "success": bool(w20.success), "cost_nodal": rnd(w20.cost_nodal, 6),
             "cost_reintegrated": rnd(w20.cost_reintegrated, 6), "pos_error": rnd(w20.terminal_errors[0], 5),
             "vel_error": rnd(w20.terminal_errors[1], 5), "iterations": int(w20.iterations)}
     print("psm N=20 warm-started from N=15:", warm, flush=True)
