@@ -65,8 +65,14 @@ def precompute(path: pathlib.Path, n: int = 10_000, seed: int = 4) -> None:
                                 text=True, check=False).stdout.strip()
     except OSError:
         commit = ""
+    import hashlib
+
+    import lvlib
+    pkg = pathlib.Path(lvlib.__file__).resolve().parent
+    digest = hashlib.sha256(b"".join(p.read_bytes() for p in sorted(pkg.glob("*.py")))).hexdigest()
     out = {"meta": {"script": "scripts/bench_hinf.py --precompute", "commit": commit,
-                    "n_samples": n, "seed": seed, "mu_seed": 0}, "designs": {}}
+                    "lvlib_sha256": digest[:16], "n_samples": n, "seed": seed, "mu_seed": 0},
+           "designs": {}}
     for d in comparison_designs(params):
         t0 = time.perf_counter()
         m = loop_margins(-(G * d.K[0, 1]))
