@@ -11,7 +11,10 @@ integration error.  The nonlinear program is
   point; the square is smooth where alpha_T = 0, see :func:`lvlib.reference.qalpha_squared_symbolic`);
 * subject to the terminal equalities of eq. 3.51 (``r(t_f) = r_f``, ``v(t_f) = v_f``),
   ``|theta|, |psi| < pi/2`` (bounds), and -- as in the VMC problem (eq. 3.34-3.35) and the
-  reference, though eq. 3.51 omits them -- ``|theta(t_0)|, |psi(t_0)| <= 5 deg``.
+  reference, though eq. 3.51 omits them -- ``|theta(t_0)|, |psi(t_0)| <= 5 deg`` and, as
+  :mod:`lvlib.vmc` does, the load limit of Table 3.1 at every grid point.
+
+Start: pitch linear in time from 0 to the final flight-path angle, no yaw (:func:`initial_guidance`).
 
 It is solved by the project's shared SQP solver (:mod:`lvlib.sqp`) with CasADi exact first
 derivatives, the same solver, tolerances and derivative strategy as VMC and PSM.
@@ -217,7 +220,12 @@ def _result(sc, nlp, sol, wall, do_reint, fstates) -> TrajectoryResult:
     Xg = np.asarray(fstates(w)).T
     thg, psg = guid(tg)
     nodal = evaluate3(sc, tg, Xg[:, :3], Xg[:, 3:], thg, psg)
-    rei = reintegrate(sc, guid) if do_reint else None
+    rei = None
+    if do_reint:
+        try:
+            rei = reintegrate(sc, guid)
+        except (ValueError, RuntimeError):   # the guidance leaves the model's range
+            rei = None
     k_nodes = np.searchsorted(tg, t_nodes - 1e-9)
     info = {"t_grid": tg, "solver_time": float(sol.wall_time), "status": int(sol.status),
             "n_jev": int(sol.n_jev), "substeps": nlp["substeps"],
@@ -225,8 +233,9 @@ def _result(sc, nlp, sol, wall, do_reint, fstates) -> TrajectoryResult:
             "cost_at_nodes": float(np.max(nodal.qalpha[k_nodes])),
             "nodal_pos_error": float(np.linalg.norm(Xg[-1, :3] - sc.r_f)),
             "nodal_vel_error": float(np.linalg.norm(Xg[-1, 3:] - sc.v_f))}
-    if rei is not None:
-        info["terminal_ok"] = bool(rei.pos_error < TERMINAL_POS_TOL and rei.vel_error < TERMINAL_VEL_TOL)
+    if do_reint:
+        info["terminal_ok"] = bool(rei is not None and rei.pos_error < TERMINAL_POS_TOL
+                                   and rei.vel_error < TERMINAL_VEL_TOL)
     return TrajectoryResult(
         method="dip", n_nodes=N, nodal=nodal, cost_nodal=float(np.max(nodal.qalpha)), reintegration=rei,
         constraint_violation=float(sol.violation), success=bool(sol.success),

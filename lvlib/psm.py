@@ -6,19 +6,24 @@ The decision vector is the position at the ``N`` Legendre-Gauss-Lobatto nodes,
 velocity and acceleration at the nodes follow from the LGL differentiation matrix ``D`` (eq. 3.14,
 :mod:`lvlib.lgl`), and the guidance from the inversion of eq. 3.18 (eq. 3.22-3.23):
 
-    theta = asin(-m Z'' / f_x),   psi = atan2(Y'', X'' + g).
+    theta = atan2(-Z'', sqrt((X'' + g)^2 + Y''^2)),   psi = atan2(Y'', X'' + g),
+
+the attitude of the required specific force ``r'' + g e_X``.  It equals eq. 3.22,
+``asin(-m Z''/f_x)``, wherever the thrust magnitude is consistent (``|r'' + g e_X| = f_x/m``) and,
+unlike it, is smooth everywhere; the printed form is available as ``PSMOptions(inversion='asin')``.
 
 Positions alone do not make a flyable trajectory: with a predetermined thrust the magnitude of
 ``r'' + g e_X`` must equal ``f_x / m``.  Eq. 3.54 lists only the boundary conditions and the angle
 ranges; for the comparison to be of the same problem as VMC we impose VMC's constraint set
 (eq. 3.33-3.41), i.e. additionally ``|Vdot - Vdot^d| <= 1 m/s^2`` (eq. 3.33, with Vdot = v.a/|v|
 and Vdot^d = f_x (e_b . v)/(m |v|) - g Xdot/|v|, the exact eq. 3.24 for the model of eq. 3.18) and
-``|theta(t_0)|, |psi(t_0)| <= 5 deg`` (eq. 3.34-3.35).  Like VMC, the method is therefore
+``|theta(t_0)|, |psi(t_0)| <= 5 deg`` (eq. 3.34-3.35), and, as :mod:`lvlib.vmc` does, the load
+limit of Table 3.1 at every node.  Like VMC, the method is therefore
 dynamically consistent only to that tolerance, and only at the nodes: always look at the
 re-integrated cost and terminal errors.
 
-Objective: epigraph of eq. 3.53 in squared form, minimize ``s`` s.t. ``(Q alpha_T)^2 <= s`` at the
-nodes.  Solved by the shared SQP solver (:mod:`lvlib.sqp`, CasADi exact first derivatives + SLSQP),
+Objective: epigraph of eq. 3.53 in squared form, minimize ``S`` s.t. ``(Q alpha_T)^2 <= S`` at the
+nodes [(kPa rad)^2].  Start: VMC's cubic prey (eq. 3.31) at the nodes.  Solved by the shared SQP solver (:mod:`lvlib.sqp`, CasADi exact first derivatives + SLSQP),
 the same solver, tolerances and derivative strategy as VMC and DIP.
 """
 from __future__ import annotations
