@@ -179,10 +179,20 @@ def main(repeats: int = 5) -> None:
             "vel_error": rnd(w20.terminal_errors[1], 5), "iterations": int(w20.iterations)}
     print("psm N=20 warm-started from N=15:", warm, flush=True)
 
+    import subprocess
+
     import casadi
     import scipy
 
-    meta = {"case": CASE, "nodes": list(NODES), "repeats": repeats,
+    def git(*args):
+        try:
+            return subprocess.run(["git", "-C", str(ROOT), *args], capture_output=True, text=True,
+                                  check=True).stdout.strip()
+        except (OSError, subprocess.CalledProcessError):
+            return ""
+
+    dirty = [ln[3:] for ln in git("status", "--porcelain", "--", "lvlib").splitlines()]
+    meta = {"case": CASE, "commit": git("rev-parse", "--short", "HEAD"), "lvlib_uncommitted": dirty, "nodes": list(NODES), "repeats": repeats,
             "reference_options": {"n_intervals": ReferenceOptions().n_intervals, "rate_max": None},
             "machine": {"cpus": os.cpu_count(), "python": platform.python_version(),
                         "platform": platform.platform(terse=True), "casadi": casadi.__version__,
