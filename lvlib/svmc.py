@@ -17,9 +17,11 @@ Choices that the dissertation leaves open, stated here and in the book:
 * the prey may be corrected through its node values (``VMCOptions(prey='nodes')``, the literal eq. 3.47)
   or through a few smooth modes ``(1 - tau^2)^2 P_k(tau)`` per axis (``prey='smooth'``, the default);
   both keep the 12 boundary conditions exactly;
-* move limits: 30 % of the current value (the dissertation's) with floors (``CorrectionOptions``),
-  since the Y prey values start at 0; and a trust-region safeguard: a step that increases the
-  subspace violation is rejected and the limits are halved (the dissertation always accepts);
+* move limits: 30 % of the current value (the dissertation's) with floors (``CorrectionOptions``) for
+  the reference point and the prey, since the Y prey values start at 0; for the PCP a box of
+  ``floor_w`` whitened units (30 % of v ~ 1 would allow steps a thousand times larger than the
+  linearization holds for); and a trust-region safeguard: a step that increases the subspace
+  violation is rejected and the limits are halved (the dissertation always accepts);
 * if the linearized constraints are incompatible within the move limits, one slack with an exact
   penalty relaxes them (the QP then returns the least-infeasible direction).
 The QP is solved by cvxpy (Clarabel), built once with parameters and re-solved each iteration.

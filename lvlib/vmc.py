@@ -32,10 +32,13 @@ condition ``| xddot_a + g e_X | - f_x/m`` is bounded instead.  alpha, beta, Q an
 the body axis ``e(theta, psi)`` and the air-relative velocity (the model of :mod:`lvlib.dynamics`).
 
 Objective (eq. 3.32, 3.42) in a smooth epigraph form: minimize ``S`` subject to
-``(Q alpha_T)_k^2 <= S`` at every node [(kPa rad)^2], with the constraints of eq. 3.43 (plus
-``S <= qalpha_max^2``, the limit of Table 3.1, if ``VMCOptions.qalpha_limit``).  Everything is one
-CasADi expression graph: exact derivatives, compiled once per problem (:class:`VMCProblem`), solved
-by the shared SQP solver :mod:`lvlib.sqp`.
+``(Q alpha_T)_k^2 <= S`` at every node [(kPa rad)^2], with the constraints of eq. 3.43 (plus the
+limit of Table 3.1, ``Q alpha_T <= qalpha_max``, if ``VMCOptions.qalpha_limit``, and altitude >= 0).
+One elastic slack with an exact penalty relaxes all constraints, so that an infeasible subspace
+returns its least-infeasible path instead of an arbitrary iterate.  Everything is one CasADi
+expression graph: exact derivatives (the constraint Jacobian assembled by the chain rule through the
+bilinear path), compiled once per problem (:class:`VMCProblem`), solved by the shared SQP solver
+:mod:`lvlib.sqp` with the free PCP values preconditioned by the whitened constraint Jacobian.
 """
 from __future__ import annotations
 
@@ -74,6 +77,7 @@ class VMCOptions:
     prey : 'smooth' or 'nodes' parametrization of the prey correction (module docstring)
     n_modes : number of smooth prey-correction modes per axis ('smooth' only; capped at N - 1)
     elastic_penalty : weight of the slack that relaxes every constraint in the subspace NLP
+    graph, expand : CasADi graph type ('mx' builds fast) and whether to expand it to SX for evaluation
     interp : interpolation of the nodal commands for re-integration ('lagrange', 'pchip', 'linear')
     reintegrate : fly the guidance through eq. 3.18 after solving
     sqp : the shared SLSQP settings
@@ -523,7 +527,16 @@ class VMCProblem:
         r_eval = P["r"].copy()
         out_of_range = bool(np.any(r_eval[:, 0] < 0.0) or np.any(r_eval[:, 0] > 86e3))
         r_eval[:, 0] = np.clip(r_eval[:, 0], 0.0, 86e3)      # (only an infeasible path leaves the range)
-        nodal = evaluate3(self.sc, P["t"], r_eval, P["v"], P["theta"], P["psi"])
+        v_eval = P["v"].copy()
+        for _ in range(8):
+            try:
+                nodal = evaluate3(self.sc, P["t"], r_eval, v_eval, P["theta"], P["psi"])
+                break
+            except ValueError:   # Mach beyond the aerodynamic table: an infeasible path; report it slowed
+                out_of_range = True
+                v_eval = 0.5 * v_eval
+        else:  # pragma: no cover - defensive
+            raise RuntimeError("VMC: the nodal path cannot be evaluated by the model")
         guid = Guidance(P["t"], P["theta"], P["psi"], kind=self.options.interp)
         rei = None
         if self.options.reintegrate and self.bc.same_as(self.sc):

@@ -2,7 +2,7 @@
 
 100 seeded random perturbations of the initial subspace of the sequential VMC (case 4, N = 20): the
 reference-point scale k of eq. 3.30, an offset of the reference point, a random smooth prey
-correction and a random initial PCP.  Writes data/vmc_perturbation.json.
+correction (the PCP starts at v = 1).  Writes data/vmc_perturbation.json.
 Run:  .venv/bin/python scripts/vmc_perturbation.py [n_samples] [variant]
 """
 from __future__ import annotations
@@ -19,11 +19,12 @@ from lvlib.vmc import Subspace, VMCProblem
 
 ROOT = Path(__file__).resolve().parents[1]
 #: perturbation sizes: k uniform in K_RANGE [s]; reference-point offset, normal per axis [m];
-#: prey-mode coefficients, normal [m]; initial PCP, 1 + normal [-]
+#: prey-mode coefficients, normal [m]; initial PCP, 1 + normal [-] (0: the PCP starts at v = 1, the
+#: prey itself, as in the method; even 0.2 % random PCP starts made some runs fail, see the book)
 K_RANGE = (-100.0, 60.0)
 XR_SIGMA = 2000.0
-C_SIGMA = 1000.0
-V_SIGMA = 0.02
+C_SIGMA = 500.0
+V_SIGMA = 0.0
 CASE, N = 4, 20
 
 

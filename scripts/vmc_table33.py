@@ -2,7 +2,8 @@
 3.19-3.20) and the full-space reference optimum, for book/03a_vmc.ipynb.
 
 Writes data/vmc_table33.json (scalars) and data/vmc_cases.json (time histories at N = 20).
-Run:  .venv/bin/python scripts/vmc_table33.py   (a few minutes on 2 cores)
+Run:  .venv/bin/python scripts/vmc_table33.py [--reuse-reference]   (several minutes on 2 cores;
+--reuse-reference keeps the reference optima of the previous run if the scenario is unchanged)
 """
 from __future__ import annotations
 
@@ -40,7 +41,7 @@ def commit() -> str:
         return "unknown"
 
 
-def main(variants=tuple(VARIANTS)) -> None:
+def main(variants=tuple(VARIANTS), reuse_reference: bool = False) -> None:
     sc1 = default_scenario(1)
     veh = sc1.vehicle
     table = dict(meta=dict(commit=commit(), isp=veh.isp, throttle_level=veh.throttle.level,
@@ -48,7 +49,21 @@ def main(variants=tuple(VARIANTS)) -> None:
                  dissertation={str(c): {str(n): v for n, v in d.items()} for c, d in DISSERTATION.items()},
                  reference={}, svmc={})
     cases = dict(meta=table["meta"], runs={})
+    old = None
+    if reuse_reference:
+        try:
+            old_t = json.loads((ROOT / "data" / "vmc_table33.json").read_text())
+            old_c = json.loads((ROOT / "data" / "vmc_cases.json").read_text())
+            if (old_t["meta"]["isp"], old_t["meta"]["throttle_level"]) == (veh.isp, veh.throttle.level):
+                old = (old_t, old_c)
+        except (OSError, ValueError, KeyError):
+            old = None
     for c in CASES:
+        if old is not None and str(c) in old[0]["reference"]:
+            table["reference"][str(c)] = old[0]["reference"][str(c)]
+            cases["runs"][f"reference/{c}"] = old[1]["runs"][f"reference/{c}"]
+            print("reference", c, "reused", flush=True)
+            continue
         sc = default_scenario(c)
         tic = time.perf_counter()
         ref = solve_reference(sc)
@@ -100,4 +115,5 @@ def main(variants=tuple(VARIANTS)) -> None:
 
 
 if __name__ == "__main__":
-    main(tuple(sys.argv[1:]) or tuple(VARIANTS))
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    main(tuple(args) or tuple(VARIANTS), reuse_reference="--reuse-reference" in sys.argv)
