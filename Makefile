@@ -5,8 +5,9 @@ PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
-export MPLBACKEND := Agg
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
+# threaded OpenBLAS made SLICOT SB10AD ~30x slower on this 2-core machine
+export OPENBLAS_NUM_THREADS := 1
 # the chapters are the notebooks listed in _toc.yml (drafts not yet in the book are not tested)
 CHAPTERS := $(addsuffix .ipynb,$(filter-out book/index,$(shell grep -o 'book/[A-Za-z0-9_]*' _toc.yml)))
 
