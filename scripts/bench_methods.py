@@ -192,7 +192,8 @@ def main(repeats: int = 5) -> None:
             return ""
 
     dirty = [ln[3:] for ln in git("status", "--porcelain", "--", "lvlib").splitlines()]
-    meta = {"case": CASE, "commit": git("rev-parse", "--short", "HEAD"), "lvlib_uncommitted": dirty, "nodes": list(NODES), "repeats": repeats,
+    meta = {"case": CASE, "commit": git("rev-parse", "--short", "HEAD"), "lvlib_uncommitted": dirty,
+            "nodes": list(NODES), "repeats": repeats,
             "reference_options": {"n_intervals": ReferenceOptions().n_intervals, "rate_max": None},
             "machine": {"cpus": os.cpu_count(), "python": platform.python_version(),
                         "platform": platform.platform(terse=True), "casadi": casadi.__version__,
