@@ -3,3 +3,5 @@ root: book/index
 chapters:
   - file: book/01_introduction
   - file: book/02_dynamics
+  - file: book/04a_baseline_control
+  - file: book/04b_hinf_control
