@@ -3,6 +3,7 @@ root: book/index
 chapters:
   - file: book/01_introduction
   - file: book/02_dynamics
+  - file: book/03a_vmc
   - file: book/03b_comparison
   - file: book/04a_baseline_control
   - file: book/04b_hinf_control
