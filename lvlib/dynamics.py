@@ -106,12 +106,6 @@ def rhs3_symbolic(sc, t, x, theta, psi):
     return ca.vertcat(x[3], x[4], x[5], f["ax"], f["ay"], f["az"]), f
 
 
-def qalpha_symbolic(f, xp):
-    """Q * alpha_T and alpha_T from the dict returned by the force model (any back-end)."""
-    _, _, at = aero_angles((f["ub"], f["vb"], f["wb"]), xp)
-    return f["q"] * at, at
-
-
 def evaluate3(sc, t, r, v, theta, psi) -> FlightState3:
     """All flight quantities along a 3-DOF trajectory (vectorized over time).
 

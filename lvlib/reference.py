@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .dynamics import evaluate3, rhs3_symbolic
-from .trajectory import Guidance, TrajectoryResult, reintegrate
+from .trajectory import Guidance, TrajectoryResult, reintegrate, rk4_step
 
 __all__ = ["ReferenceOptions", "solve_reference", "gravity_turn", "downrange_gravity_turn",
            "qalpha_squared_symbolic"]
@@ -95,11 +95,7 @@ def gravity_turn(sc, tk, kick: float, kick_duration: float = 10.0, substeps: int
         h = (tk[k + 1] - tk[k]) / substeps
         t = tk[k]
         for _ in range(substeps):
-            k1 = f(t, x)
-            k2 = f(t + h / 2, x + h / 2 * k1)
-            k3 = f(t + h / 2, x + h / 2 * k2)
-            k4 = f(t + h, x + h * k3)
-            x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            x = rk4_step(f, t, x, h)
             t += h
         X.append(x)
         TH.append(pitch(tk[k + 1], x))

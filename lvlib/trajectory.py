@@ -16,7 +16,7 @@ from scipy.interpolate import BarycentricInterpolator, PchipInterpolator
 
 from .dynamics import FlightState3, evaluate3, rhs3
 
-__all__ = ["Guidance", "Reintegration", "TrajectoryResult", "reintegrate"]
+__all__ = ["Guidance", "Reintegration", "TrajectoryResult", "reintegrate", "rk4_step"]
 
 InterpKind = Literal["linear", "pchip", "lagrange"]
 
@@ -57,6 +57,15 @@ class Guidance:
             return np.interp(tt, tn, self.theta), np.interp(tt, tn, self.psi)
         cls = PchipInterpolator if self.kind == "pchip" else BarycentricInterpolator
         return cls(tn, self.theta)(tt), cls(tn, self.psi)(tt)
+
+
+def rk4_step(f, t: float, x: np.ndarray, h: float) -> np.ndarray:
+    """One classical fourth-order Runge-Kutta step of ``x' = f(t, x)`` from ``t`` with step ``h``."""
+    k1 = f(t, x)
+    k2 = f(t + h / 2, x + h / 2 * k1)
+    k3 = f(t + h / 2, x + h / 2 * k2)
+    k4 = f(t + h, x + h * k3)
+    return x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
 
 
 @dataclass(frozen=True)
@@ -108,12 +117,7 @@ def reintegrate(sc, guidance: Guidance, method: Literal["adaptive", "rk4"] = "ad
         X[0] = x0
         h = tg[1] - tg[0]
         for k in range(n):
-            t, x = tg[k], X[k]
-            k1 = f(t, x)
-            k2 = f(t + h / 2, x + h / 2 * k1)
-            k3 = f(t + h / 2, x + h / 2 * k2)
-            k4 = f(t + h, x + h * k3)
-            X[k + 1] = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            X[k + 1] = rk4_step(f, tg[k], X[k], h)
     else:
         raise ValueError(f"reintegrate: unknown method {method!r}")
     th, ps = guidance(tg)
