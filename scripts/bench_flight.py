@@ -68,6 +68,7 @@ def main() -> None:
     P[:, lf.PARAM_NAMES.index("cn_alpha_scale")] = np.linspace(0.9, 1.1, N_BATCH)
     batch_s, batch_all, _ = _median(lambda: sim.fly_batch(P), 3)
     payload = {"backend": sim.backend, "n_steps": plan.n_steps, "dt": dt, "substeps": sim.options.substeps,
+               "rigid_steps": sim.options.rigid_steps,
                "cold_build_s": cold, "warm_build_s": warm_s, "warm_build_all": warm_all, "plan_s": plan_s,
                "plan_all": plan_all, "controller_s": ctrl_s, "controller_all": ctrl_all, "fly_s": fly_s,
                "fly_all": fly_all, "step_us": step_us,

@@ -39,7 +39,7 @@ from lvlib.experiments.vmc_study import table33_cell
 from lvlib.util.report import print_table
 from lvlib.util.threads import single_thread_blas
 
-SUBSTEPS = (1, 2, 4)
+STEPS = ((2, 1), (4, 2), (8, 4))     # (actuator/mode RK4 steps, rigid-body RK4 steps) per sample
 HISTORY_STEP = 20
 #: the window and decimation of the recorded reference-model histories (the figure of the analysis)
 WHY_WINDOW = (8.0, 40.0)
@@ -229,23 +229,26 @@ def main() -> None:
     # step halving (the controller rate is part of the design and stays)
     conv = []
     base = sims["hinf"]
-    for s in SUBSTEPS:
+    for s, r in STEPS:
         tic = time.perf_counter()
-        sim = base if s == base.options.substeps else lf.FlightSimulator(
-            base.model, base.plan, base.controller, lf.FlightOptions(substeps=s))
+        same = (s, r) == (base.options.substeps, base.options.rigid_steps)
+        sim = base if same else lf.FlightSimulator(base.model, base.plan, base.controller,
+                                                   lf.FlightOptions(substeps=s, rigid_steps=r))
         build = time.perf_counter() - tic
         f = sim.fly()
-        conv.append({"substeps": s, "h_ms": 1e3 * base.plan.dt / s, "monitors": {k: float(v) for k, v in
-                                                                                   f.monitors.items()},
+        conv.append({"substeps": s, "rigid_steps": r, "h_ms": 1e3 * base.plan.dt / s,
+                     "h_rigid_ms": 1e3 * base.plan.dt / r,
+                     "monitors": {k: float(v) for k, v in f.monitors.items()},
                      "r_end": _vec(f.r[-1]), "v_end": _vec(f.v[-1]), "fly_s": f.wall_time, "build_s": build})
     payload["convergence"] = conv
-    rows = [(c["substeps"], c["h_ms"], c["monitors"]["qalpha"], np.degrees(c["monitors"]["error_settled"]),
+    rows = [(c["h_ms"], c["h_rigid_ms"], c["monitors"]["qalpha"], np.degrees(c["monitors"]["error_settled"]),
              np.degrees(c["monitors"]["rate_y"]), c["fly_s"]) for c in conv]
-    print_table(rows, ["substeps", "h ms", "max Qa", "err deg", "rate deg/s", "fly s"],
-                ["d", ".2f", ".3f", ".5f", ".5f", ".2f"], title="step halving")
+    print_table(rows, ["h fast ms", "h rigid ms", "max Qa", "err deg", "rate deg/s", "fly s"],
+                [".3f", ".2f", ".3f", ".5f", ".5f", ".2f"], title="step halving")
     out = write_json("data/flight_case4.json", payload,
-                     provenance(__file__, settings={"substeps": list(SUBSTEPS), "history_step": HISTORY_STEP,
+                     provenance(__file__, settings={"steps": [list(x) for x in STEPS], "history_step": HISTORY_STEP,
                                                     "options": {"substeps": lf.FlightOptions().substeps,
+                                                                "rigid_steps": lf.FlightOptions().rigid_steps,
                                                                 "chunk": lf.FlightOptions().chunk}}))
     print(f"wrote {out}")
 

@@ -95,6 +95,9 @@ CASES = [
     Bad(F + "controller.FlightController", lambda: lf.FlightController("K", "schedule"), "schedule", TypeError),
     # simulation
     Bad(F + "simulator.FlightOptions", lambda: lf.FlightOptions(substeps=0), "substeps"),
+    Bad(F + "simulator.FlightOptions", lambda: lf.FlightOptions(rigid_steps=0), "rigid_steps", label="rigid"),
+    Bad(F + "simulator.FlightOptions", lambda: lf.FlightOptions(substeps=3), "multiple of 2 \\* rigid_steps",
+        label="grid"),
     Bad(F + "simulator.FlightOptions", lambda: lf.FlightOptions(backend="gpu"), "backend", label="backend"),
     Bad(F + "simulator.FlightOptions", lambda: lf.FlightOptions(chunk=2.5), "chunk", TypeError, label="chunk"),
     Bad(F + "simulator.StateLayout", lambda: lf.StateLayout(24, 0), "n_c"),

@@ -88,6 +88,17 @@ def test_rk4_step_resolves_the_third_bending_mode(sim):
     assert abs(-lam_h.real / abs(lam_h) / z - 1) < 0.05
 
 
+def test_rigid_step_resolves_the_actuator(sim):
+    """The RK4 amplification of the actuator's poles (the fastest rigid-body input) at the rigid step."""
+    h = sim.plan.dt / sim.options.rigid_steps
+    p = lf.FlightParams.nominal(SC).vector()
+    w, z = p[N("act_omega")], p[N("act_zeta")]
+    lam = complex(-z * w, w * np.sqrt(1 - z * z))
+    q = lam * h
+    R = 1 + q + q ** 2 / 2 + q ** 3 / 6 + q ** 4 / 24
+    assert abs(np.log(R) / h / lam - 1) < 1e-4
+
+
 def test_nominal_flight_reaches_t_f_and_meets_the_load_bound(nominal):
     assert not nominal.failed and nominal.t[-1] == pytest.approx(SC.tf)
     assert nominal.verdict.checks["qalpha"][2]
@@ -98,7 +109,9 @@ def test_nominal_flight_reaches_t_f_and_meets_the_load_bound(nominal):
 
 
 def test_step_halving_converges(sim, nominal):
-    half = lf.FlightSimulator(sim.model, sim.plan, sim.controller, lf.FlightOptions(substeps=2 * sim.options.substeps))
+    o = sim.options
+    half = lf.FlightSimulator(sim.model, sim.plan, sim.controller,
+                              lf.FlightOptions(substeps=2 * o.substeps, rigid_steps=2 * o.rigid_steps))
     f2 = half.fly()
     assert np.linalg.norm(f2.r[-1] - nominal.r[-1]) < 0.1                  # m
     assert np.linalg.norm(f2.v[-1] - nominal.v[-1]) < 1e-3                 # m/s

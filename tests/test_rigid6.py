@@ -83,6 +83,30 @@ def test_casadi_function_equals_numpy_batch():
     assert expr.shape == (MODEL.state.size, 1)
 
 
+def test_parts_are_the_right_hand_side_bit_for_bit():
+    """rigid + modal of rhs6_parts is rhs6_batch; modal_rhs6 under the parts' lateral thrust is the modal part."""
+    import casadi as ca
+
+    rng = np.random.default_rng(5)
+    x = _random_states(30, rng)
+    u = rng.uniform(-0.05, 0.05, (30, 2))
+    t = rng.uniform(1, 120, 30)
+    ref = r6.rhs6_batch(MODEL, t, x, u)
+    parts = r6.rhs6_parts(MODEL, t, x, u)
+    np.testing.assert_array_equal(np.concatenate([parts.rigid, parts.modal], axis=-1), ref)
+    np.testing.assert_array_equal(r6.modal_rhs6(MODEL, x[:, 12:], parts.lateral_thrust), parts.modal)
+    # the lateral thrust is (-T delta_z, -T delta_y) with the thrust the parts report
+    np.testing.assert_array_equal(parts.lateral_thrust[0], -parts.thrust * u[:, 1])
+    np.testing.assert_array_equal(parts.lateral_thrust[1], -parts.thrust * u[:, 0])
+    # the same in CasADi, and the modes change nothing in the rigid part
+    ts, xs, us = ca.SX.sym("t"), ca.SX.sym("x", MODEL.state.size), ca.SX.sym("u", 2)
+    ps = r6.rhs6_parts(MODEL, ts, xs, us, CASADI)
+    f = ca.Function("f", [ts, xs, us], [ca.vertcat(ps.rigid, r6.modal_rhs6(MODEL, xs[12:], ps.lateral_thrust, CASADI))])
+    got = np.array(f.map(30)(t[None, :], x.T, u.T)).T
+    np.testing.assert_allclose(got, ref, rtol=1e-12, atol=1e-12)
+    assert not ca.depends_on(ps.rigid, xs[12:])
+
+
 def test_batch_equals_single_calls():
     rng = np.random.default_rng(3)
     x = _random_states(5, rng)
@@ -151,6 +175,14 @@ CASES = [
     Bad(R + "state_from_flight", lambda: r6.state_from_flight(MODEL, np.zeros(3), np.zeros(3), np.zeros(2), 0.0),
         "theta"),
     Bad(R + "ModalData", lambda: r6.default_modes().gains(np.nan), "thrust_n", label="gains"),
+    Bad(R + "rhs6_parts", lambda: r6.rhs6_parts(MODEL, 1.0, X0[:10], np.zeros(2)), "x"),
+    Bad(R + "rhs6_parts", lambda: r6.rhs6_parts(MODEL, 1.0, X0, np.zeros(2), perturbation="p"), "perturbation",
+        TypeError, label="perturbation"),
+    Bad(R + "modal_rhs6", lambda: r6.modal_rhs6(MODEL, np.zeros(5), (0.0, 0.0)), "eta"),
+    Bad(R + "modal_rhs6", lambda: r6.modal_rhs6(MODEL, np.zeros(12), 0.0), "lateral_thrust", label="pair"),
+    Bad(R + "modal_rhs6", lambda: r6.modal_rhs6(MODEL, np.zeros(12), (np.nan, 0.0)), "finite", label="nan"),
+    Bad(R + "modal_rhs6", lambda: r6.modal_rhs6(r6.Rigid6Model(SC, modes=None), np.zeros(12), (0.0, 0.0)),
+        "bending modes", label="rigid"),
 ]
 
 

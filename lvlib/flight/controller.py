@@ -10,6 +10,7 @@ the pitch and the yaw channel (the vehicle is axisymmetric, :mod:`lvlib.scheduli
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import control
 import numpy as np
@@ -95,6 +96,44 @@ class FlightController:
         idx = np.arange(k0, k1) // s.hold
         M = s.M[idx]                                            # (K, n + 1, n + 2)
         return np.ascontiguousarray(np.transpose(M, (0, 2, 1)).reshape(k1 - k0, -1).T)
+
+
+    def matrices_into(self, k0: int, k1: int, out: np.ndarray, work: np.ndarray) -> None:
+        """:meth:`matrices` of steps ``k0 .. k1 - 1`` written into ``out`` as rows, allocating nothing.
+
+        For a compiled step evaluated on preallocated buffers: row ``j`` of ``out`` is column ``j``
+        of :meth:`matrices` (the same numbers).
+
+        Parameters
+        ----------
+        k0, k1 : int
+            First and one-past-last step, ``0 <= k0 < k1 <= n_steps``.
+        out : numpy.ndarray
+            C-contiguous, shape ``(>= k1 - k0, (n + 1)(n + 2))``; its first ``k1 - k0`` rows are written.
+        work : numpy.ndarray
+            C-contiguous scratch of shape ``(>= k1 - k0, n + 1, n + 2)``.
+
+        Raises
+        ------
+        ValueError
+            Steps outside the schedule, buffers of the wrong shape or layout.
+        """
+        s = self.schedule
+        if not (0 <= k0 < k1 <= s.n_steps):
+            raise ValueError(f"steps [{k0}, {k1}) outside the schedule's {s.n_steps} steps")
+        K, n = k1 - k0, s.n_states
+        for name, a, shape in (("out", out, ((n + 1) * (n + 2),)), ("work", work, (n + 1, n + 2))):
+            if not (isinstance(a, np.ndarray) and a.dtype == np.float64 and a.flags.c_contiguous
+                    and a.shape[1:] == shape and a.shape[0] >= K):
+                dims = ", ".join(map(str, shape))
+                raise ValueError(f"{name}: a C-contiguous float64 array of shape (>= {K}, {dims}) is needed")
+        idx = self._index[k0:k1]
+        np.take(s.M, idx, axis=0, out=work[:K], mode="clip")   # valid indices; "raise" would buffer
+        np.copyto(out[:K].reshape(K, n + 2, n + 1), work[:K].transpose(0, 2, 1))
+
+    @cached_property
+    def _index(self) -> np.ndarray:
+        return np.arange(self.schedule.n_steps) // self.schedule.hold
 
 
 def flight_controller(K: object, dt: float, t_end: float, name: str = "") -> FlightController:

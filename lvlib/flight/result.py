@@ -165,7 +165,9 @@ class Flight6:
     backend : str
         ``'c'`` (generated C) or ``'vm'`` (CasADi's virtual machine).
     substeps : int
-        RK4 steps per controller sample.
+        RK4 steps per controller sample of the actuators and bending modes.
+    rigid_steps : int
+        RK4 steps per controller sample of the rigid body.
 
     Raises
     ------
@@ -185,6 +187,7 @@ class Flight6:
     wall_time: float
     backend: str
     substeps: int
+    rigid_steps: int = 1
 
     def __post_init__(self) -> None:
         m = np.shape(self.t)[0] if np.ndim(self.t) == 1 else -1

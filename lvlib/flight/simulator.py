@@ -14,14 +14,20 @@ What one controller sample does (period ``dt``, the rate of section 4.4 part 1),
    computation delay) and held (ZOH); gimbal ``delta_y = -u_pitch``, ``delta_z = +u_yaw``
    (:mod:`lvlib.scheduling.channels`).  No roll control (eq. 2.5 gives ``p' = 0``).
 3. **Integrate** the 6-DOF model (eq. 2.1-2.22 with ``x_cg(t)``, ``J(t)`` and three bending modes per
-   plane, :func:`lvlib.models.rigid6.rhs6_batch`) and the two actuators (:class:`lvlib.flight.Actuator`)
-   over the sample with ``substeps`` classical RK4 steps (fixed step, deterministic).
+   plane) and the two actuators (:class:`lvlib.flight.Actuator`) over the sample with classical RK4
+   steps of fixed size (deterministic), each part with its own step: the bending modes do not act on
+   the rigid body (eq. 4.5) and the actuators depend only on the held command, so the actuators and
+   the modes take ``substeps`` steps (2.5 ms), the rigid body ``rigid_steps`` (5 ms), whose stages
+   read the deflection at the actuator's grid points (:func:`lvlib.models.rigid6.rhs6_parts`); the
+   modes are driven by the lateral thrust ``-T delta`` with ``delta`` at the actuator's own stages
+   and ``T`` linear in time over the rigid step (:func:`lvlib.models.rigid6.modal_rhs6`).
 4. **Monitor**: the largest values the criteria bound (:data:`lvlib.flight.MONITORS`) and the first
    failure (divergence, non-finite state, out of the model's range) with its time.
 
 The step is one CasADi ``SX`` function of the state, the per-flight parameters
 (:data:`lvlib.flight.PARAM_NAMES`, symbolic: one function for every flight), the sample's command
-and the sample's controller matrices; ``mapaccum`` chains ``chunk`` samples into one call, and
+and the sample's controller matrices; ``mapaccum`` chains ``chunk`` samples into one call (``fold``
+when only the chunk's last state is wanted: a batch without histories copies nothing else out), and
 ``map`` runs many flights per call with the command and matrices shared.  The functions are compiled
 to C (``gcc -O2 -ffp-contract=off``, cached on disk by a hash of the generated source) or, without a
 compiler, evaluated by CasADi's virtual machine; both give the same numbers.
@@ -45,7 +51,7 @@ from lvlib.flight.plan import CommandPlan
 from lvlib.flight.result import MONITORS, OUTPUTS, BatchFlights, Flight6, verdict
 from lvlib.models.backend import CASADI
 from lvlib.models.frames import body_axis
-from lvlib.models.rigid6 import Perturbation6, Rigid6Model, air_data6, body_frame6, propulsion6, rhs6_batch
+from lvlib.models.rigid6 import Perturbation6, Rigid6Model, body_frame6, modal_rhs6, rhs6_parts
 from lvlib.scheduling.channels import PITCH_SIGN, YAW_SIGN
 
 __all__ = ["FlightOptions", "FlightSimulator", "StateLayout", "cache_dir"]
@@ -58,12 +64,23 @@ _NP6 = len(Perturbation6.names(3))
 class FlightOptions:
     """Numerical settings of the closed-loop flight.
 
+    The bending modes do not act on the rigid body (eq. 4.5) and the actuators depend only on the
+    held command, so the two are integrated with their own steps: the fast part (actuators and
+    bending modes) with ``substeps`` classical RK4 steps per controller sample, the rigid body with
+    ``rigid_steps``; the rigid body's RK4 stages take the deflection at the actuator's grid points,
+    the modes the lateral thrust ``-T delta`` with ``delta`` at the actuator's own RK4 stages and ``T``
+    linear in time over each rigid step.
+
     Attributes
     ----------
     substeps : int
-        RK4 steps per controller sample (step ``dt / substeps``), >= 1.  Default 2: a 2.5 ms step at
-        200 Hz, where RK4 adds about 0.7 % to the third bending mode's damping and shifts its frequency
-        by about 2e-4 (``omega h = 0.41``); halving it is the convergence test.
+        RK4 steps per controller sample of the actuators and bending modes, >= 2 and a multiple of
+        ``2 rigid_steps``.  Default 2: a 2.5 ms step at 200 Hz, where RK4 adds about 0.7 % to the
+        third bending mode's damping and shifts its frequency by about 2e-4 (``omega h = 0.41``).
+    rigid_steps : int
+        RK4 steps per controller sample of the rigid body, >= 1.  Default 1 (5 ms at 200 Hz; the
+        fastest rigid-body and actuator dynamics, 30 rad/s, give ``omega h = 0.15``).  Doubling both
+        is the convergence test.
     chunk : int
         Controller samples per compiled call, >= 1.
     backend : {'auto', 'c', 'vm'}
@@ -72,22 +89,27 @@ class FlightOptions:
     Raises
     ------
     TypeError
-        Non-integer ``substeps`` or ``chunk``.
+        Non-integer ``substeps``, ``rigid_steps`` or ``chunk``.
     ValueError
-        Values below 1 or an unknown backend.
+        Values below 1, ``substeps`` not a multiple of ``2 rigid_steps``, or an unknown backend.
     """
 
     substeps: int = 2
+    rigid_steps: int = 1
     chunk: int = 200
     backend: str = "auto"
 
     def __post_init__(self) -> None:
-        for f in ("substeps", "chunk"):
+        for f in ("substeps", "rigid_steps", "chunk"):
             v = getattr(self, f)
             if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
                 raise TypeError(f"FlightOptions: {f} must be an integer, got {type(v).__name__}")
             if v < 1:
                 raise ValueError(f"FlightOptions: {f} must be >= 1, got {v!r}")
+        if self.substeps % (2 * self.rigid_steps):
+            raise ValueError(f"FlightOptions: substeps must be a multiple of 2 * rigid_steps (the rigid body's "
+                             f"RK4 stages fall on the actuator's grid), got substeps={self.substeps!r}, "
+                             f"rigid_steps={self.rigid_steps!r}")
         if self.backend not in _BACKENDS:
             raise ValueError(f"FlightOptions: backend must be one of {_BACKENDS}, got {self.backend!r}")
 
@@ -193,7 +215,8 @@ def _clip(v, lim, ca):
     return ca.fmin(ca.fmax(v, -lim), lim)
 
 
-def _build_step(model: Rigid6Model, n_c: int, dt: float, substeps: int, divergence: float):
+def _build_step(model: Rigid6Model, n_c: int, dt: float, substeps: int, rigid_steps: int,
+                divergence: float):
     """The step function ``(xp, u, m) -> (xp_next, y)``: xp = [state; params]."""
     import casadi as ca
 
@@ -239,35 +262,83 @@ def _build_step(model: Rigid6Model, n_c: int, dt: float, substeps: int, divergen
     u_p, u_y = zp[n_c], zy[n_c]
     dc_y, dc_z = PITCH_SIGN * uh[0], YAW_SIGN * uh[1]          # commands of the previous sample, held
 
-    # 3. integrate the 6-DOF model and the actuators
+    # 3. integrate: actuators and bending modes with `substeps` RK4 steps per sample, the rigid body
+    #    with `rigid_steps` (the modes do not act on the rigid body, eq. 4.5; the actuators on neither)
     k_servo = a_om / (2.0 * a_ze)
 
     def servo(d, rho, dc):
         rc = _clip(k_servo * (_clip(dc, dmax, ca) - d), rmax, ca)
         return rho, 2.0 * a_ze * a_om * (rc - rho)
 
-    def f(tt, z):
-        x, a = z[:n6], z[n6:]
-        u6 = ca.vertcat(_clip(a[0], dmax, ca), _clip(a[2], dmax, ca))
-        xd = rhs6_batch(model, tt, x, u6, CASADI, pert)
+    def f_act(a):
         d1, d2 = servo(a[0], a[1], dc_y)
         d3, d4 = servo(a[2], a[3], dc_z)
-        return ca.vertcat(xd, d1, d2, d3, d4)
+        return ca.vertcat(d1, d2, d3, d4)
 
-    h = dt / substeps
-    z = ca.vertcat(x6, act)
-    for j in range(substeps):
-        tj = t + j * h
-        k1 = f(tj, z)
-        k2 = f(tj + h / 2, z + h / 2 * k1)
-        k3 = f(tj + h / 2, z + h / 2 * k2)
-        k4 = f(tj + h, z + h * k3)
-        z = z + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    def gimbal(a):
+        return _clip(a[0], dmax, ca), _clip(a[2], dmax, ca)
 
-    # 4. monitors at t_k
-    air = air_data6(model, x6, CASADI, pert)
+    s_f, r_s = substeps, rigid_steps
+    hf, H = dt / s_f, dt / r_s
+    q = s_f // (2 * r_s)                       # actuator steps per half rigid step
+    # 3a. actuators: the deflection at every RK4 stage and at every grid point t_k + j hf
+    a, grid, stages = act, [act], []
+    for _ in range(s_f):
+        k1 = f_act(a)
+        a2 = a + hf / 2 * k1
+        k2 = f_act(a2)
+        a3 = a + hf / 2 * k2
+        k3 = f_act(a3)
+        a4 = a + hf * k3
+        k4 = f_act(a4)
+        stages.append([gimbal(a), gimbal(a2), gimbal(a3), gimbal(a4)])
+        a = a + hf / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        grid.append(a)
+    # 3b. rigid body: its stage times t_k + i H / 2 are actuator grid points
+    eta0 = x6[12:]
+    xr = x6[:12]
+
+    def f_rig(tt, x12, g):
+        return rhs6_parts(model, tt, ca.vertcat(x12, eta0), ca.vertcat(*gimbal(g)), CASADI, pert)
+
+    thrust_ends, first = [], None
+    for i in range(r_s):
+        ti = t + i * H
+        g0, gm, g1 = grid[2 * i * q], grid[(2 * i + 1) * q], grid[(2 * i + 2) * q]
+        p1 = f_rig(ti, xr, g0)
+        first = p1 if first is None else first
+        p2 = f_rig(ti + H / 2, xr + H / 2 * p1.rigid, gm)
+        p3 = f_rig(ti + H / 2, xr + H / 2 * p2.rigid, gm)
+        p4 = f_rig(ti + H, xr + H * p3.rigid, g1)
+        xr = xr + H / 6 * (p1.rigid + 2 * p2.rigid + 2 * p3.rigid + p4.rigid)
+        thrust_ends.append((p1.thrust, p4.thrust))
+
+    # 3c. bending modes under the lateral thrust -T delta: delta at the actuator's own stages, T linear
+    #     in time over each rigid step between its first and last stage
+    def thrust_at(idx):                        # idx: time offset in units of hf / 2
+        i = min(idx // (4 * q), r_s - 1)
+        w = (idx - 4 * q * i) / (4 * q)
+        T0, T1 = thrust_ends[i]
+        return T0 if w == 0 else (T1 if w == 1 else T0 + w * (T1 - T0))
+
+    def f_mod(e, idx, g):
+        T = thrust_at(idx)
+        return modal_rhs6(model, e, (-T * g[1], -T * g[0]), CASADI, pert)
+
+    e = eta0
+    for j in range(s_f):
+        st_j = stages[j]
+        k1 = f_mod(e, 2 * j, st_j[0])
+        k2 = f_mod(e + hf / 2 * k1, 2 * j + 1, st_j[1])
+        k3 = f_mod(e + hf / 2 * k2, 2 * j + 1, st_j[2])
+        k4 = f_mod(e + hf * k3, 2 * j + 2, st_j[3])
+        e = e + hf / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    z = ca.vertcat(xr, e, a)
+
+    # 4. monitors at t_k (the air data and thrust of the rigid body's first stage, at x(t_k))
+    air = first.air
     qa = air.q * air.alpha_t
-    T, mp = propulsion6(model, t, air.pressure, CASADI, pert)
+    T, mp = first.thrust, first.mass_props
     rc_y = k_servo * (_clip(dc_y, dmax, ca) - act[0])
     rc_z = k_servo * (_clip(dc_z, dmax, ca) - act[2])
     s = ca.sum1(X)
@@ -305,7 +376,8 @@ def _build_step(model: Rigid6Model, n_c: int, dt: float, substeps: int, divergen
            "propellant": mp.propellant, "vx": v_i[0], "vy": v_i[1], "vz": v_i[2]}
     Y = ca.vertcat(*(out[k] for k in OUTPUTS))
     step = ca.Function("lv_flight_step", [XP, U, Mf], [ca.vertcat(Xn, P), Y], ["xp", "u", "m"], ["xp_next", "y"])
-    return step, lay
+    step_x = ca.Function("lv_flight_stepx", [XP, U, Mf], [ca.vertcat(Xn, P)], ["xp", "u", "m"], ["xp_next"])
+    return step, step_x, lay
 
 
 def _compiler() -> str | None:
@@ -400,16 +472,19 @@ class FlightSimulator:
             raise ValueError("controller: a controller without states is not supported")
         self.model, self.plan, self.controller, self.options, self.criteria = model, plan, controller, options, criteria
         tic = time.perf_counter()
-        step, self.layout = _build_step(model, controller.n_states, plan.dt, options.substeps, criteria.divergence)
+        step, step_x, self.layout = _build_step(model, controller.n_states, plan.dt, options.substeps,
+                                                options.rigid_steps, criteria.divergence)
         chunk = step.mapaccum("lv_flight_chunk", options.chunk)
-        self._vm = (step, chunk)
+        fold = step_x.fold(options.chunk)            # the chunk's last state only: nothing else to copy out
+        self._vm = (step, chunk, fold)
         compiled = None
         if options.backend in ("auto", "c"):
-            compiled = _compile([step, chunk], f"n{controller.n_states}_s{options.substeps}_c{options.chunk}")
+            compiled = _compile([step, chunk, fold], f"n{controller.n_states}_s{options.substeps}"
+                                f"_r{options.rigid_steps}_c{options.chunk}")
             if compiled is None and options.backend == "c":
                 raise RuntimeError("options.backend='c' but no working C compiler (gcc/cc) was found")
         self.backend = "vm" if compiled is None else "c"
-        self._step, self._chunk = self._vm if compiled is None else compiled
+        self._step, self._chunk, self._fold = self._vm if compiled is None else compiled
         self.build_time = time.perf_counter() - tic
         settle = (plan.t >= plan.t0 + criteria.settle_after_turn - 1e-9).astype(float)
         self._U = np.vstack([plan.t, plan.theta_cmd, plan.psi_cmd, plan.theta_frame, plan.psi_frame, settle])
@@ -461,6 +536,9 @@ class FlightSimulator:
         """
         n, K = self.plan.n_steps, self.options.chunk
         N = XP.shape[1]
+        if not keep_states and log_every is None:
+            XP, k = self._run_last_only(XP, controller)
+            return self._finish(XP, controller, k, None, None, None)
         chunk = self._chunk if N == 1 else self._chunk.map("lv_flight_batch", "serial", N, [1, 2], [])
         step = self._step if N == 1 else self._step.map("lv_flight_batch1", "serial", N, [1, 2], [])
         nx, no = self.layout.size, len(OUTPUTS)
@@ -496,6 +574,51 @@ class FlightSimulator:
             k += kk
             if np.all(XP[ic] > 0):
                 break
+        return self._finish(XP, controller, k, states, logs if log_every is not None else None, kept)
+
+    def _run_last_only(self, XP: np.ndarray, controller: FlightController) -> tuple[np.ndarray, int]:
+        """Chunks of ``fold`` on preallocated buffers (no per-call allocation, nothing copied out)."""
+        n, K = self.plan.n_steps, self.options.chunk
+        N = XP.shape[1]
+        nxp = XP.shape[0]
+        ic = self.layout.monitors.start + MONITORS.index("fail_code")
+        fold = self._fold if N == 1 else self._fold.map("lv_flight_fold", "serial", N, [1, 2], [])
+        buf, evaluate = fold.buffer()
+        x_in, x_out = np.ascontiguousarray(XP.T), np.empty((N, nxp))   # column-major (nxp, N)
+        u_in = np.empty((K, self._U.shape[0]))
+        m_in = np.empty((K, (self.layout.n_c + 1) * (self.layout.n_c + 2)))
+        work = np.empty((K, self.layout.n_c + 1, self.layout.n_c + 2))
+        for i, a in enumerate((x_in, u_in, m_in)):
+            buf.set_arg(i, memoryview(a))
+        buf.set_res(0, memoryview(x_out))
+        k = 0
+        while n - k >= K:
+            np.copyto(u_in, self._U[:, k:k + K].T)
+            controller.matrices_into(k, k + K, m_in, work)
+            evaluate()
+            done = x_in[:, ic] > 0                      # failed in an earlier chunk: frozen
+            x_out[done] = x_in[done]
+            np.copyto(x_in, x_out)
+            k += K
+            if np.all(x_in[:, ic] > 0):
+                return x_in.T.copy(), k
+        XP = x_in.T.copy()
+        if k < n:                                       # the remainder, one sample at a time
+            step = self._step if N == 1 else self._step.map("lv_flight_batch1", "serial", N, [1, 2], [])
+            U, M = self._U[:, k:n], controller.matrices(k, n)
+            x = XP
+            for j in range(n - k):
+                x = np.asarray(step(x, U[:, j:j + 1], M[:, j:j + 1])[0])
+            done = XP[ic] > 0
+            x[:, done] = XP[:, done]
+            XP, k = np.ascontiguousarray(x), n
+        return XP, k
+
+    def _finish(self, XP, controller, k, states, logs, kept):
+        """The outputs and monitors at the last sample reached ``k`` (see :meth:`_run`)."""
+        step = self._step if XP.shape[1] == 1 else self._step.map("lv_flight_batch1", "serial", XP.shape[1],
+                                                                   [1, 2], [])
+        ic = self.layout.monitors.start + MONITORS.index("fail_code")
         # the outputs and monitors at the last sample reached
         Xf, Yf = step(XP, self._U[:, k:k + 1], controller.matrices(k, k + 1))
         Xf, Yf = np.asarray(Xf), np.asarray(Yf)
@@ -504,11 +627,11 @@ class FlightSimulator:
         mon[:, done] = XP[self.layout.monitors][:, done]
         XP = XP.copy()
         XP[self.layout.monitors] = mon
-        if keep_states:
+        if states is not None:
             states = np.concatenate(states, axis=1)
             states[:, -1, self.layout.monitors] = mon.T
         Y = None
-        if log_every is not None:
+        if logs is not None:
             logs.append(Yf.T[:, None, :])
             kept.append(np.array([k]))
             Y = np.concatenate(logs, axis=1)
@@ -555,7 +678,8 @@ class FlightSimulator:
         return Flight6(controller=K.name, t=self.plan.t[:m + 1].copy(), state=states[0], outputs=outputs,
                        monitors=monitors, verdict=v, params=P[0].copy(), theta_cmd=self.plan.theta_cmd[:m + 1].copy(),
                        psi_cmd=self.plan.psi_cmd[:m + 1].copy(), wall_time=wall, backend=self.backend,
-                       substeps=self.options.substeps)
+                       substeps=self.options.substeps,
+                       rigid_steps=self.options.rigid_steps)
 
     def fly_batch(self, params: np.ndarray, controller: FlightController | None = None,
                   log_every: int | None = None) -> BatchFlights:

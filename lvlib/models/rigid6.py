@@ -74,6 +74,9 @@ __all__ = [
     "Rigid6Model",
     "rhs6_batch",
     "rhs6_function",
+    "rhs6_parts",
+    "Rhs6Parts",
+    "modal_rhs6",
     "measurements6",
     "air_data6",
     "AirData6",
@@ -620,7 +623,8 @@ def _components(model: Rigid6Model, t, x, u, xp):
     return t, [x[i] for i in range(n)], (u[0], u[1])
 
 
-def _rhs(model: Rigid6Model, t, comps, delta, xp, pert: Perturbation6 | None = None):
+def _rigid(model: Rigid6Model, t, comps, delta, xp, pert: Perturbation6 | None = None):
+    """Rigid-body derivatives (12) and what they were computed from: air data, thrust, mass properties."""
     sc = model.scenario
     veh, mis, lay = sc.vehicle, sc.mission, model.layout
     air, C = _air(model, comps, xp, pert)
@@ -660,23 +664,32 @@ def _rhs(model: Rigid6Model, t, comps, delta, xp, pert: Perturbation6 | None = N
     sf, cf = xp.sin(phi), xp.cos(phi)
     tt, ct = xp.tan(theta), xp.cos(theta)
     eul = (p + (q * sf + r * cf) * tt, q * cf - r * sf, (q * sf + r * cf) / ct)  # eq. 2.7 (corrected)
-    out = [*rdot, *vdot, *eul, pdot, qdot, rrdot]
+    return [*rdot, *vdot, *eul, pdot, qdot, rrdot], air, T, mp, f_thr
+
+
+def _modal(model: Rigid6Model, mcomps, f_thr_y, f_thr_z, pert: Perturbation6 | None = None):
+    """Bending derivatives (eq. 2.21, each plane) of ``[eta_z, eta_y, eta_z', eta_y']`` under lateral thrust."""
     md = model.modes
-    if md is not None:
-        nm = md.n_modes
-        ez, ey = comps[12:12 + nm], comps[12 + nm:12 + 2 * nm]
-        ezd, eyd = comps[12 + 2 * nm:12 + 3 * nm], comps[12 + 3 * nm:12 + 4 * nm]
-        acc_z, acc_y = [], []
-        for i in range(nm):                                                    # eq. 2.21, each plane
-            w_, z_ = md.omega[i], md.zeta[i]
-            gain = md.gimbal_displacement[i] / md.modal_mass[i]
-            if pert is not None:
-                w_ = w_ if pert.omega_scale is None else w_ * pert.omega_scale[i]
-                z_ = z_ if pert.zeta_scale is None else z_ * pert.zeta_scale[i]
-                gain = gain if pert.gain_scale is None else gain * pert.gain_scale[i]
-            acc_z.append(-2 * z_ * w_ * ezd[i] - w_ * w_ * ez[i] + gain * f_thr[2])
-            acc_y.append(-2 * z_ * w_ * eyd[i] - w_ * w_ * ey[i] + gain * f_thr[1])
-        out += [*ezd, *eyd, *acc_z, *acc_y]
+    nm = md.n_modes
+    ez, ey = mcomps[:nm], mcomps[nm:2 * nm]
+    ezd, eyd = mcomps[2 * nm:3 * nm], mcomps[3 * nm:4 * nm]
+    acc_z, acc_y = [], []
+    for i in range(nm):
+        w_, z_ = md.omega[i], md.zeta[i]
+        gain = md.gimbal_displacement[i] / md.modal_mass[i]
+        if pert is not None:
+            w_ = w_ if pert.omega_scale is None else w_ * pert.omega_scale[i]
+            z_ = z_ if pert.zeta_scale is None else z_ * pert.zeta_scale[i]
+            gain = gain if pert.gain_scale is None else gain * pert.gain_scale[i]
+        acc_z.append(-2 * z_ * w_ * ezd[i] - w_ * w_ * ez[i] + gain * f_thr_z)
+        acc_y.append(-2 * z_ * w_ * eyd[i] - w_ * w_ * ey[i] + gain * f_thr_y)
+    return [*ezd, *eyd, *acc_z, *acc_y]
+
+
+def _rhs(model: Rigid6Model, t, comps, delta, xp, pert: Perturbation6 | None = None):
+    out, _, _, _, f_thr = _rigid(model, t, comps, delta, xp, pert)
+    if model.modes is not None:
+        out += _modal(model, comps[12:], f_thr[1], f_thr[2], pert)
     return out
 
 
@@ -735,6 +748,146 @@ def rhs6_batch(model: Rigid6Model, t, x, u, xp: Backend = NUMPY, perturbation: P
     import casadi as ca
 
     return ca.vertcat(*out)
+
+
+@dataclass(frozen=True)
+class Rhs6Parts:
+    """The right-hand side split into its rigid-body and bending parts (:func:`rhs6_parts`).
+
+    Attributes
+    ----------
+    rigid : numpy.ndarray or casadi.SX
+        Derivatives of the 12 rigid-body states ``[X, Y, Z, u, v, w, phi, theta, psi, p, q, r]``.
+    modal : numpy.ndarray or casadi.SX or None
+        Derivatives of the ``4 n_modes`` bending states (None for a rigid model).
+    air : AirData6
+        The air data the forces were computed from.
+    thrust : array or casadi.SX
+        Thrust [N].
+    mass_props : lvlib.models.mass_properties.MassProperties
+        Mass properties at ``t``.
+    lateral_thrust : tuple of 2
+        ``(F_y, F_z) = (-T delta_z, -T delta_y)`` [N], the forcing of eq. 2.21 (yaw, pitch plane).
+    """
+
+    rigid: Any
+    modal: Any
+    air: AirData6
+    thrust: Any
+    mass_props: Any
+    lateral_thrust: tuple
+
+
+def rhs6_parts(model: Rigid6Model, t, x, u, xp: Backend = NUMPY, perturbation: Perturbation6 | None = None
+               ) -> Rhs6Parts:
+    """The right-hand side of :func:`rhs6_batch` in its two parts, with the air data and thrust behind it.
+
+    The bending modes do not act on the rigid body (eq. 4.5), so a simulator may integrate the two
+    parts with different steps: the rigid part depends on the modal states not at all, the modal
+    part (:func:`modal_rhs6`) on the rigid states only through the lateral thrust.
+    ``concatenate(rigid, modal)`` is :func:`rhs6_batch` bit for bit.
+
+    Parameters
+    ----------
+    model : Rigid6Model
+        Scenario, mass layout and bending modes.
+    t : float, array_like or casadi.SX
+        Time since lift-off [s].
+    x : array_like or casadi.SX
+        States, NumPy shape ``(..., n)``; CasADi ``(n, 1)``.
+    u : array_like or casadi.SX
+        Gimbal deflections ``(delta_y, delta_z)`` [rad].
+    xp : Backend
+        :data:`~lvlib.models.backend.NUMPY` (range-checked) or :data:`~lvlib.models.backend.CASADI`.
+    perturbation : Perturbation6, optional
+        Per-flight changes of the model's data.
+
+    Returns
+    -------
+    Rhs6Parts
+        Rigid and modal derivatives, air data, thrust, mass properties, lateral thrust.
+
+    Raises
+    ------
+    TypeError
+        If ``model`` is not a :class:`Rigid6Model` or ``perturbation`` not a :class:`Perturbation6`.
+    ValueError
+        As :func:`rhs6_batch`.
+    """
+    _check_model(model)
+    check_backend(xp)
+    pert = _check_perturbation(perturbation, model)
+    t, comps, delta = _components(model, t, x, u, xp)
+    rigid, air, T, mp, f_thr = _rigid(model, t, comps, delta, xp, pert)
+    modal = None if model.modes is None else _modal(model, comps[12:], f_thr[1], f_thr[2], pert)
+    if xp.name == "numpy":
+        stack = (lambda v: np.stack(np.broadcast_arrays(*v), axis=-1))
+    else:
+        import casadi as ca
+
+        stack = (lambda v: ca.vertcat(*v))
+    return Rhs6Parts(rigid=stack(rigid), modal=None if modal is None else stack(modal), air=air, thrust=T,
+                     mass_props=mp, lateral_thrust=(f_thr[1], f_thr[2]))
+
+
+def modal_rhs6(model: Rigid6Model, eta, lateral_thrust, xp: Backend = NUMPY,
+               perturbation: Perturbation6 | None = None):
+    """Derivatives of the bending states under a given lateral thrust (eq. 2.21 in each plane).
+
+    ``eta'' + 2 zeta omega eta' + omega^2 eta = phi_g F / M`` with ``F_z`` for the pitch plane and
+    ``F_y`` for the yaw plane; the same expressions as the modal part of :func:`rhs6_batch`.
+
+    Parameters
+    ----------
+    model : Rigid6Model
+        The model (its :class:`ModalData`).
+    eta : array_like or casadi.SX
+        Bending states ``[eta_z, eta_y, eta_z', eta_y']``, NumPy shape ``(..., 4 n_modes)``; CasADi
+        ``(4 n_modes, 1)``.
+    lateral_thrust : tuple of 2
+        ``(F_y, F_z)`` [N] (:attr:`Rhs6Parts.lateral_thrust`), scalars, arrays broadcasting against
+        the leading shape of ``eta``, or CasADi expressions.
+    xp : Backend
+        :data:`~lvlib.models.backend.NUMPY` (checked) or :data:`~lvlib.models.backend.CASADI`.
+    perturbation : Perturbation6, optional
+        Per-flight bending frequencies, damping and gains.
+
+    Returns
+    -------
+    numpy.ndarray or casadi.SX
+        ``eta'`` of the shape of ``eta``.
+
+    Raises
+    ------
+    TypeError
+        If ``model`` is not a :class:`Rigid6Model` or ``perturbation`` not a :class:`Perturbation6`.
+    ValueError
+        A model without bending modes, ``eta`` of the wrong size, a ``lateral_thrust`` that is not a
+        pair, non-finite values (NumPy).
+    """
+    _check_model(model)
+    check_backend(xp)
+    pert = _check_perturbation(perturbation, model)
+    if model.modes is None:
+        raise ValueError("model: a rigid model has no bending modes")
+    n = 4 * model.modes.n_modes
+    if not isinstance(lateral_thrust, (tuple, list)) or len(lateral_thrust) != 2:
+        raise ValueError("lateral_thrust: must be a pair (F_y, F_z)")
+    fy, fz = lateral_thrust
+    if xp.name == "numpy":
+        eta = np.asarray(eta, dtype=float)
+        if eta.shape[-1:] != (n,):
+            raise ValueError(f"eta must have shape (..., {n}) (4 n_modes components), got {eta.shape}")
+        fy, fz = np.asarray(fy, dtype=float), np.asarray(fz, dtype=float)
+        if not (np.all(np.isfinite(eta)) and np.all(np.isfinite(fy)) and np.all(np.isfinite(fz))):
+            raise ValueError("eta and lateral_thrust must be finite")
+        out = _modal(model, [eta[..., i] for i in range(n)], fy, fz, pert)
+        return np.stack(np.broadcast_arrays(*out), axis=-1)
+    import casadi as ca
+
+    if eta.shape[0] != n:
+        raise ValueError(f"eta must be {n} x 1, got {eta.shape}")
+    return ca.vertcat(*_modal(model, [eta[i] for i in range(n)], fy, fz, pert))
 
 
 def rhs6_function(model: Rigid6Model, name: str = "rhs6", perturbed: bool = False):
