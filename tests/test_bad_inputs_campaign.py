@@ -61,8 +61,6 @@ CASES = [
     Bad(C + "dispersions.sample", lambda: lc.sample("spec", [0], 1), "spec", TypeError, label="spec"),
     Bad(C + "dispersions.sample", lambda: lc.sample(WIDE, np.arange(20), 1), "cd_scale.*> 0", label="range"),
     Bad(C + "dispersions.check_indices", lambda: lc.check_indices([[1, 2]]), "indices"),
-    Bad(C + "dispersions.check_seed", lambda: lc.check_seed(-3), "seed"),
-    Bad(C + "dispersions.check_seed", lambda: lc.check_seed(1.5), "seed", TypeError, label="type"),
     # the task
     Bad(C + "batch.check_batch_output", lambda: lc.check_batch_output([1.0], 1), "mapping", TypeError),
     Bad(C + "batch.check_batch_output", lambda: lc.check_batch_output({"qalpha": [1.0]}, 1), "missing",

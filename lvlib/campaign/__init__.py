@@ -21,7 +21,6 @@ from lvlib.campaign.dispersions import (
     Dispersion,
     DispersionSpec,
     check_indices,
-    check_seed,
     default_spec,
     sample,
 )
@@ -29,7 +28,7 @@ from lvlib.campaign.runner import DEFAULT_BATCH_SIZE, CampaignResult, batch_boun
 
 __all__ = [
     # distributions
-    "LAWS", "DERIVED", "Dispersion", "DispersionSpec", "default_spec", "sample", "check_indices", "check_seed",
+    "LAWS", "DERIVED", "Dispersion", "DispersionSpec", "default_spec", "sample", "check_indices",
     # the task
     "COLUMNS", "TRACKING", "check_batch_output", "FlightBatch", "SurrogateBatch",
     # the campaign

@@ -39,12 +39,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from lvlib.control import params as cp
+from lvlib.control.checks import check_seed
 from lvlib.flight.params import N_PARAMS, PARAM_NAMES, FlightParams, check_param_matrix
 from lvlib.models.scenario import Scenario, check_scenario
 from lvlib.models.wind import REFERENCE_PEAK
 
-__all__ = ["LAWS", "DERIVED", "Dispersion", "DispersionSpec", "default_spec", "sample", "check_indices",
-           "check_seed"]
+__all__ = ["LAWS", "DERIVED", "Dispersion", "DispersionSpec", "default_spec", "sample", "check_indices"]
 
 #: Distribution laws: ``uniform`` on ``[a, b]``, ``normal`` with mean ``a`` and standard deviation ``b``,
 #: ``fixed`` (the value ``a``, no draw).
@@ -270,33 +270,6 @@ def default_spec(sc: Scenario, ranges: cp.UncertaintyRanges = cp.UNCERTAINTY) ->
         ds.append(_uniform(f"gain_scale_{i}", ranges.K, f"K_{i}: {t41}"))
     nominal = FlightParams.nominal(sc).vector()
     return DispersionSpec(tuple(nominal), tuple(ds), "Table 4.1 on the 6-DOF model, wind, thrust and Isp")
-
-
-def check_seed(seed: object) -> int:
-    """Return a campaign seed after checking it: an integer >= 0.
-
-    Parameters
-    ----------
-    seed : int
-        The seed.
-
-    Returns
-    -------
-    int
-        The seed.
-
-    Raises
-    ------
-    TypeError
-        Not an integer (None, an unseeded campaign, is refused).
-    ValueError
-        Negative.
-    """
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
-        raise TypeError(f"seed must be an integer (a campaign is always seeded), got {type(seed).__name__}")
-    if seed < 0:
-        raise ValueError(f"seed must be >= 0, got {seed!r}")
-    return int(seed)
 
 
 def check_indices(indices: object) -> np.ndarray:

@@ -35,7 +35,8 @@ from pathlib import Path
 import numpy as np
 
 from lvlib.campaign.batch import COLUMNS, TRACKING, FlightBatch, check_batch_output
-from lvlib.campaign.dispersions import DispersionSpec, check_seed, sample
+from lvlib.campaign.dispersions import DispersionSpec, sample
+from lvlib.control.checks import check_seed
 from lvlib.flight.params import PARAM_NAMES
 from lvlib.flight.result import FAILURES, MONITORS, verdict
 from lvlib.flight.simulator import FlightSimulator
