@@ -34,7 +34,7 @@ JOBS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("bench_scheduling", ()),
     ("flight_study", ()),
     ("bench_flight", ()),
-    ("bench_campaign", ("--n", "200")),
+    ("bench_campaign", ("--n", "1000")),
     ("campaign_dispersion", ()),
 )
 
