@@ -33,6 +33,8 @@ from lvlib.experiments.flight_study import case4_simulator
 from lvlib.experiments.provenance import ROOT, provenance, write_json
 
 SEED = 1000
+#: the campaign issue's targets: this many flights within this wall time on two workers, and this speed-up
+TARGET = {"n_flights": 1000, "two_workers_s": 60.0, "speedup": 1.7, "overhead": 0.05}
 
 
 def _run(fn, n, spec, workers, batch_size, out):
@@ -90,6 +92,7 @@ def main() -> None:
         "runs": {str(w): runs[w] for w in runs}, "median": {str(w): med[w] for w in med},
         "speedup_run": med[1]["run_s"] / med[2]["run_s"], "speedup_waited": med[1]["waited_s"] / med[2]["waited_s"],
         "identical_1_vs_2": bool(identical), "loadavg": load, "script_s": time.perf_counter() - tic,
+        "target": TARGET,
     }
     write_json(ROOT / "data" / "campaign_bench.json", payload, record)
     print(f"build {build:.1f} s; per task {1e3 * per_task:.1f} ms; per flight {per_flight:.3f} s")
