@@ -109,7 +109,7 @@ def test_bad_input_raises(sc1):
 
 
 def test_initial_subspace_is_infeasible_and_reported(sc1):
-    # theta(t_0) is set by the cubic prey alone (reproduction notes): no PCP can meet |theta_0| <= 5 deg
+    # theta(t_0) is set by the cubic prey alone (the prey fixes it): no PCP can meet |theta_0| <= 5 deg
     res = solve_vmc(sc1, 9, VMCOptions(reintegrate=False))
     assert not res.success
     assert res.constraint_violation > 0.1

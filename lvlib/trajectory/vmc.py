@@ -783,7 +783,7 @@ def solve_vmc(problem: TrajectoryProblem, n_nodes: int = 20, options: VMCOptions
     -------
     TrajectoryResult
         ``method='vmc'``.  ``success`` is False when the subspace holds no feasible path (the case of
-        this problem's initial subspace, see the reproduction notes); then ``message`` names the
+        this problem's initial subspace, shown in the book's Chapter 3); then ``message`` names the
         largest violation and that :func:`lvlib.trajectory.svmc.solve_svmc` corrects the subspace.
     """
     tic = time.perf_counter()
