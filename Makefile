@@ -1,10 +1,13 @@
 # Entry points for a fresh machine (Python 3.11 + make; npm and apt-get for the browser check):
 #   make book          install into .venv if needed, execute every chapter, render _build/html
 #   make test          install into .venv if needed, ruff, unit tests, nbval over every chapter
-#   make test-portable nbval again under a second OpenBLAS kernel (outputs must not depend on the CPU)
+#   make test-portable nbval again under every other OpenBLAS kernel and NumPy dispatch level the CPU has, and with
+#                      perturbed solver starts (outputs must not depend on the CPU)
 #   make data          regenerate every data file under data/ (long; progress bar)
+#   make execute       re-execute every chapter in place (after changing lvlib or data/; commit the outputs)
 #   make html          render the committed chapter outputs (no execution; what CI checks)
 #   make check-html    open every rendered page in headless Chromium, offline, and check it
+#   make check-install pip install . into an empty virtual environment and run the README's campaign example
 PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
@@ -17,10 +20,8 @@ export OPENBLAS_NUM_THREADS := 1
 # the chapters are the notebooks listed in _toc.yml (drafts not yet in the book are not tested)
 CHAPTERS := $(addsuffix .ipynb,$(filter-out book/index book/glossary,$(shell grep -o 'book/[A-Za-z0-9_]*' _toc.yml)))
 NBVAL := $(PY) -m pytest --nbval $(CHAPTERS) --nbval-sanitize-with book/sanitize.cfg -p no:cacheprovider
-# a second OpenBLAS kernel of the same machine: different rounding in BLAS-heavy code
-PORTABLE_CORETYPE ?= SandyBridge
 
-.PHONY: book html test unit lint nbval test-portable data check-html install clean
+.PHONY: book html test unit lint nbval test-portable data execute check-html check-install install clean
 
 install: $(STAMP)
 
@@ -62,10 +63,16 @@ test: $(STAMP)
 	$(NBVAL)
 
 test-portable: $(STAMP)
-	OPENBLAS_CORETYPE=$(PORTABLE_CORETYPE) $(NBVAL)
+	$(PY) tests/portable/harness.py
+
+check-install:
+	$(PYTHON) tests/install/check_install.py
 
 data: $(STAMP)
 	$(PY) scripts/make_data.py
+
+execute: $(STAMP)
+	$(VENV)/bin/jupyter execute --inplace --timeout=-1 $(CHAPTERS)
 
 check-html: $(STAMP)
 	@command -v chromium >/dev/null 2>&1 || (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium)

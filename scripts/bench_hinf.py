@@ -46,6 +46,7 @@ from lvlib.control.margins import loop_margins
 from lvlib.control.plant import PlantParams, pitch_plant
 from lvlib.control.twoloop import design_two_loop
 from lvlib.control.weights import primary_weight_set, weight_set_1, weight_set_2
+from lvlib.experiments.ensemble import perturbed_runs
 from lvlib.experiments.provenance import provenance, write_json
 from lvlib.experiments.table42 import (
     PLANT_VARIANTS,
@@ -105,24 +106,44 @@ def precompute(path: pathlib.Path, n: int = 10_000, seed: int = 4) -> None:
     print(f"wrote {write_json(path, out, record)}", flush=True)
 
 
+#: members of the perturbed-data ensemble of each weight-grid point (unperturbed + 2)
+SWEEP_ENSEMBLE = 3
+
+
+def seeds_of(m: int) -> list:
+    """Seeds of an ensemble of m members: the unperturbed data, then 1 .. m - 1."""
+    return [None] + list(range(1, m))
+
+
 def precompute_sweep(path: pathlib.Path, n: int = 2000, seed: int = 4) -> None:
     """Write the grid search for the primary H-infinity design (both sets, role and reciprocal W_u)."""
-    record = provenance(__file__, seeds={"samples": seed}, settings={"n_samples": n, "grid": {
+    record = provenance(__file__, seeds={"samples": seed}, settings={"n_samples": n, "ensemble": SWEEP_ENSEMBLE,
+                                                                    "grid": {
         str(k): {"omega_u": list(v[0]), v[1]: list(v[2])} for k, v in SWEEP_GRID.items()}})
     points = []
     for ws in (1, 2):
         for reading in ("role", "reciprocal"):
             t0 = time.perf_counter()
-            pts = weight_sweep(ws, reading, n=n, seed=seed)
-            points += [{"set": p.weight_set, "reading": p.reading, "omega_u": p.omega_u, "param": p.param,
-                        "value": p.value, "gamma_opt": _sig(p.gamma_opt), "grm_db": _sig(p.grm_db),
-                        "gm_db": _sig(p.gm_db), "pm_deg": _sig(p.pm_deg), "meets_spec": p.meets_spec,
-                        "n": p.n, "n_unstable": p.n_unstable} for p in pts]
-            ok = sum(p.meets_spec and p.n_unstable == 0 for p in pts)
+            # every grid point synthesized from SWEEP_ENSEMBLE perturbed copies of its generalized plant: a point
+            # meets the specification only if every member does (a verdict that cannot rest on one landing)
+            runs = perturbed_runs(lambda ws=ws, reading=reading: weight_sweep(ws, reading, n=n, seed=seed),
+                                  seeds_of(SWEEP_ENSEMBLE))
+            pts = runs[0]
+            for i, p in enumerate(pts):
+                mem = [r[i] for r in runs]
+                points.append({"set": p.weight_set, "reading": p.reading, "omega_u": p.omega_u, "param": p.param,
+                               "value": p.value, "gamma_opt": _sig(p.gamma_opt), "grm_db": _sig(p.grm_db),
+                               "gm_db": _sig(p.gm_db), "pm_deg": _sig(p.pm_deg),
+                               "meets_spec": all(q.meets_spec for q in mem),
+                               "meets_spec_members": [bool(q.meets_spec) for q in mem], "n": p.n,
+                               "n_unstable": max(q.n_unstable for q in mem),
+                               "n_unstable_members": [int(q.n_unstable) for q in mem]})
+            ok = sum(q["meets_spec"] and q["n_unstable"] == 0 for q in points[-len(pts):])
             print(f"sweep set {ws} {reading}: {len(pts)} points, {ok} meet the spec with no unstable "
                   f"sample, {time.perf_counter() - t0:.0f} s", flush=True)
     primary = {str(k): primary_weight_set(k).name for k in (1, 2)}
-    payload = {"meta": {"n_samples": n, "seed": seed, "primary": primary}, "points": points}
+    payload = {"meta": {"n_samples": n, "seed": seed, "ensemble": SWEEP_ENSEMBLE, "primary": primary},
+               "points": points}
     print(f"wrote {write_json(path, payload, record)}", flush=True)
 
 

@@ -17,10 +17,21 @@ so do the yardstick and the flyable guidance:
 5. **The Pareto points** (case 4): both VMC configurations, VMC + polish, DIP and PSM at N = 5 ... 20,
    the reference at several meshes (cold start; the NLP's one-off construction measured separately).
 
+Every solve whose landing can depend on the last bits of the arithmetic is run as an **ensemble of perturbed
+starts** (:mod:`lvlib.experiments.ensemble`: the unperturbed start and ``m - 1`` starts perturbed by 1e-12
+relative, with rounding-sized noise on what the solver receives at every iteration): ``ENSEMBLE_TABLE``
+members for every DIP and PSM cell of Tables 3.4-3.5 (``ENSEMBLE_DIP5`` for DIP with 5 nodes),
+``ENSEMBLE_PIPELINE`` for the pipeline's and the cold start's full-space solves, ``ENSEMBLE_REPEAT`` (the
+timing repeats) for everything else, every other start of the multi-start included.  A cell records its best
+member (the method's own answer as a multi-start would give it: lowest nodal cost of the converged
+members; for the full-space solves the lowest flown cost that meets Table 3.2), its landings grouped into
+distinct optima, and the median times over the members.  The pipeline's verdicts are stated over the
+ensemble: how many members reach the same answer, and the median time to it.
+
 Times: ``wall`` is what the call takes until its nodal solution, problem construction included (the
 reference NLP is built once per structure and reused across wind cases and starts: its construction is
 reported once, ``reference_build``), re-integration excluded; ``solver`` is the solver alone (SLSQP and
-QP calls, or IPOPT).  The solvers are deterministic: the costs of the repeated calls agree.
+QP calls, or IPOPT); both are medians over an ensemble's members.
 
 Writes ``data/methods_timing.json`` (tables), ``data/reference_multistart.json`` (the starts, their local
 optima and the yardsticks), ``data/flyable_guidance.json`` (the flyable guidance of each case, for
@@ -35,6 +46,7 @@ import sys
 import time
 from dataclasses import replace
 
+from lvlib.experiments.ensemble import landings, perturbed_runs
 from lvlib.experiments.provenance import ROOT, provenance, write_json
 from lvlib.experiments.vmc_study import (
     CONFIGURATIONS,
@@ -59,6 +71,19 @@ from lvlib.trajectory.vmc import VMCProblem
 
 PARETO_CASE = 4
 SEED_NODES = 20
+#: members of the perturbed-start ensemble of each DIP / PSM cell of Tables 3.4-3.5: 10 find, with 99 %
+#: probability, every optimum that at least 37 % of starts reach (rarer optima are found or not by chance)
+ENSEMBLE_TABLE = 10
+#: members for DIP with 5 nodes in case 4, the cell with several optima within reach of its start (a landing
+#: in the second most frequent optimum is rare, ~5 %): 100 estimate each optimum's share to about +-0.07
+ENSEMBLE_DIP5 = 100
+#: members for the full-space solves of the pipeline rows and the cold start (each 2-25 s): 8 find, with 99 %
+#: probability, an outcome that at least 44 % of starts reach, i.e. any outcome that decides a median
+ENSEMBLE_PIPELINE = 8
+#: members (= timing repeats) of every other solve
+ENSEMBLE_REPEAT = 3
+#: grouping tolerance of landings [Pa rad]: two costs closer than this are the same optimum
+LANDING_TOL = 0.5
 MESHES = (20, 40, 60, 100, 150)
 METHODS = ("svmc", "dip", "psm")
 
@@ -67,17 +92,43 @@ def med(xs):
     return float(statistics.median(xs))
 
 
-def timed(repeats: int, fn, *args):
-    """Run ``fn(*args)`` ``repeats`` times; the last result, and the medians of its wall and solver times."""
-    walls, solvers, costs = [], [], []
-    res = None
-    for _ in range(repeats):
-        res = fn(*args)
-        walls.append(res.wall_time)
-        solvers.append(res.solver_time)
-        costs.append(res.cost_nodal)
-    return res, dict(wall=med(walls), solver=med(solvers), wall_all=walls,
-                     cost_spread=float(max(costs) - min(costs)))
+def seeds_of(m: int) -> list:
+    """Seeds of an ensemble of m members: the unperturbed start, then 1 .. m - 1."""
+    return [None] + list(range(1, m))
+
+
+def best_index(results, flown: bool) -> int:
+    """The member a multi-start would keep: lowest nodal cost of the converged members, or (``flown``) lowest
+    flown cost of the converged members that meet Table 3.2; the unperturbed member if none qualifies."""
+    ok = [i for i, r in enumerate(results) if r.success and (r.terminal_ok or not flown)]
+    if not ok:
+        return 0
+    return min(ok, key=lambda i: (results[i].cost_reintegrated if flown else results[i].cost_nodal, i))
+
+
+def timed(m: int, fn, *args, flown: bool = False):
+    """Run ``fn(*args)`` as an ensemble of ``m`` perturbed starts.
+
+    Returns the best member (:func:`best_index`) and a record: median wall and solver times, every member's
+    figures, and the landings (nodal and flown costs) grouped into distinct optima.
+    """
+    seeds = seeds_of(m)
+    results = perturbed_runs(lambda: fn(*args), seeds)
+    walls = [r.wall_time for r in results]
+    solvers = [r.solver_time for r in results]
+    b = best_index(results, flown)
+    members = [dict(seed=sd, success=bool(r.success), terminal_ok=bool(r.terminal_ok), cost_nodal=float(r.cost_nodal),
+                    cost_reint=float(r.cost_reintegrated), pos_error=float(r.terminal_errors[0]),
+                    vel_error=float(r.terminal_errors[1]), wall=float(r.wall_time), solver=float(r.solver_time),
+                    iterations=int(r.iterations)) for sd, r in zip(seeds, results)]
+    conv = [r.success for r in results]
+    ens = dict(m=m, best=b, members=members)
+    for key, attr in (("nodal", "cost_nodal"), ("flown", "cost_reintegrated")):
+        vals = [getattr(r, attr) for r in results]
+        ens[f"landings_{key}"] = landings(vals, seeds, LANDING_TOL, conv).to_dict() if any(conv) else None
+    return results[b], dict(wall=med(walls), solver=med(solvers), wall_all=walls,
+                            cost_spread=float(max(r.cost_nodal for r in results) - min(r.cost_nodal for r in results)),
+                            ensemble=ens, results=results)
 
 
 def row(res, times=None, **extra) -> dict:
@@ -86,7 +137,7 @@ def row(res, times=None, **extra) -> dict:
     out["message"] = res.message[:160]
     if times is not None:
         out.update(wall=times["wall"], solver=times["solver"], wall_all=times["wall_all"],
-                   cost_spread=times["cost_spread"])
+                   cost_spread=times["cost_spread"], ensemble=times["ensemble"])
     out.update(extra)
     return out
 
@@ -105,7 +156,7 @@ def log(*a):
     print(*a, flush=True)
 
 
-def main(repeats: int = 3) -> None:
+def main(repeats: int = ENSEMBLE_REPEAT) -> None:
     tic_all = time.perf_counter()
     problems = {c: TrajectoryProblem.from_case(c) for c in TABLE_3_3_CASES}
     # ---- the reference NLP: built once per structure (measured), then cached --------------------------
@@ -136,7 +187,8 @@ def main(repeats: int = 3) -> None:
     for c in TABLE_3_3_CASES:
         for n in (TABLE_3_3_NODES if c == PARETO_CASE else (SEED_NODES,)):
             for m, fn in (("dip", solve_dip), ("psm", solve_psm)):
-                res, tm = timed(repeats, fn, problems[c], n)
+                m_cell = (ENSEMBLE_DIP5 if (m, n) == ("dip", 5) else ENSEMBLE_TABLE) if c == PARETO_CASE else repeats
+                res, tm = timed(m_cell, fn, problems[c], n)
                 full[(m, c, n)] = (res, row(res, tm))
                 log(f"{m} case {c} N={n:2d}: wall {tm['wall']:.2f} s, nodal {res.cost_nodal:7.1f}, "
                     f"flown {res.cost_reintegrated:7.1f}, miss {res.terminal_errors[0]:7.1f} m")
@@ -149,12 +201,14 @@ def main(repeats: int = 3) -> None:
         seeds[f"DIP, N={SEED_NODES}"] = ("dip", full[("dip", c, SEED_NODES)][0])
         seeds[f"PSM, N={SEED_NODES}"] = ("psm", full[("psm", c, SEED_NODES)][0])
         starts = reference_starts(problems[c], seeds, no_wind if c != 1 else None, no_wind_lineage)
-        rows, results = [], {}
+        rows, results, members = [], {}, {}
         for st in starts:
-            many = not st.name.startswith("gravity turn")          # cold start, no-wind optimum, seeds
-            res, tm = timed(repeats if many else 1, solve_start, problems[c], st)
+            pipe = st.name.startswith("cold") or st.name.startswith("sequential VMC")   # the pipeline's solves
+            m = ENSEMBLE_PIPELINE if pipe else repeats
+            res, tm = timed(m, solve_start, problems[c], st, flown=True)
             results[st.name] = res
-            rows.append(row(res, tm, name=st.name, lineage=sorted(st.lineage), repeats=repeats if many else 1))
+            members[st.name] = tm.pop("results")
+            rows.append(row(res, tm, name=st.name, lineage=sorted(st.lineage), repeats=m))
             log(f"case {c} start {st.name:42s}: {res.message[:22]:22s} flown {res.cost_reintegrated:7.1f} "
                 f"it {res.iterations:3d} wall {tm['wall']:.2f} s")
         ys = {"all": yardstick(rows)}
@@ -164,7 +218,7 @@ def main(repeats: int = 3) -> None:
                                                  for k, v in ys.items()})
         best = ys["all"]
         best_res[c] = results[best["name"]]
-        timed_starts[c] = (starts, results, rows)
+        timed_starts[c] = (starts, results, rows, members)
         if c == 1:
             no_wind, no_wind_lineage = best_res[1], frozenset(best["lineage"])
         log(f"case {c} yardstick: " + ", ".join(f"{k} {v['cost_reint']:.1f} ({v['name']})" for k, v in ys.items() if v))
@@ -197,10 +251,17 @@ def main(repeats: int = 3) -> None:
         for r in ms[str(c)]["rows"]:
             own = [m for m in r["lineage"] if m in METHODS]
             y_own = y[f"without {own[0]}"] if own else y["all"]
-            total = seed_time.get((c, r["name"]), 0.0) + r["wall"]
-            r["seed_wall"] = seed_time.get((c, r["name"]), 0.0)
-            r["time_to_same_answer"] = total if within(r, y_own and {"cost_reint": y_own["cost"]}) else math.inf
-            r["time_to_best_of_all"] = total if within(r, {"cost_reint": y["all"]["cost"]}) else math.inf
+            sw = seed_time.get((c, r["name"]), 0.0)
+            r["seed_wall"] = sw
+            y_cost = y_own and {"cost_reint": y_own["cost"]}
+            # per member: the seed method's (median) time + this member's solve, if it reaches the same answer
+            t_same = [sw + mb["wall"] if within(mb, y_cost) else math.inf for mb in r["ensemble"]["members"]]
+            t_best = [sw + mb["wall"] if within(mb, {"cost_reint": y["all"]["cost"]}) else math.inf
+                      for mb in r["ensemble"]["members"]]
+            r["ensemble"]["time_to_same_answer"] = t_same
+            r["reached"] = int(sum(math.isfinite(t) for t in t_same))
+            r["time_to_same_answer"] = med(t_same)        # over the ensemble: "never" if most members miss
+            r["time_to_best_of_all"] = med(t_best)
             r["judged_against"] = "all starts" if not own else f"starts without {own[0]}"
     # ---- 4. the flyable pipeline (headline table) --------------------------------------------------------
     pipeline, flyable = {}, {}
@@ -216,22 +277,31 @@ def main(repeats: int = 3) -> None:
         for cfg in CONFIGURATIONS:
             name = f"sequential VMC, {cfg}, N={SEED_NODES}"
             v, p = t33[cfg][str(c)][str(SEED_NODES)], rows_by[name]
+            mb = p["ensemble"]["members"]
             out.append(dict(row=f"VMC ({cfg}) + polish", wall=v["wall"] + p["wall"], solver=v["solver"] + p["solver"],
-                            iterations=v["iterations"] + p["iterations"], polish_iterations=p["iterations"],
-                            cost_reint=p["cost_reint"], pos_error=p["pos_error"], vel_error=p["vel_error"],
+                            iterations=v["iterations"] + med([x["iterations"] for x in mb]),
+                            polish_iterations=med([x["iterations"] for x in mb]),
+                            cost_reint=p["cost_reint"], cost_reint_median=med([x["cost_reint"] for x in mb]),
+                            pos_error=p["pos_error"], vel_error=p["vel_error"], members=len(mb), reached=p["reached"],
                             terminal_ok=p["terminal_ok"], time_to_same_answer=p["time_to_same_answer"]))
         cold = rows_by["cold: down-range gravity turn"]
         y_svmc = y["without svmc"]
-        cold_t = cold["wall"] if within(cold, y_svmc and {"cost_reint": y_svmc["cost"]}) else math.inf
-        out.append(dict(row="cold reference", wall=cold["wall"], solver=cold["solver"], iterations=cold["iterations"],
-                        cost_reint=cold["cost_reint"], pos_error=cold["pos_error"], vel_error=cold["vel_error"],
-                        terminal_ok=cold["terminal_ok"], time_to_same_answer=cold_t, success=cold["success"]))
+        cmb = cold["ensemble"]["members"]
+        cold_times = [x["wall"] if within(x, y_svmc and {"cost_reint": y_svmc["cost"]}) else math.inf for x in cmb]
+        cold_t = med(cold_times)
+        out.append(dict(row="cold reference", wall=cold["wall"], solver=cold["solver"],
+                        iterations=med([x["iterations"] for x in cmb]), polish_iterations=None,
+                        cost_reint=cold["cost_reint"], cost_reint_median=med([x["cost_reint"] for x in cmb]),
+                        pos_error=cold["pos_error"], vel_error=cold["vel_error"], members=len(cmb),
+                        reached=int(sum(math.isfinite(t) for t in cold_times)), terminal_ok=cold["terminal_ok"],
+                        time_to_same_answer=cold_t, success=cold["success"],
+                        converged=int(sum(x["success"] for x in cmb))))
         pub = out[2]
         target_met = bool(pub["terminal_ok"] and math.isfinite(pub["time_to_same_answer"])
                           and (not math.isfinite(cold_t) or pub["time_to_same_answer"] <= 0.5 * cold_t))
         pipeline[str(c)] = dict(rows=out, yardstick_without_svmc=None if y_svmc is None else y_svmc["cost"],
                                 yardstick_all=y["all"]["cost"], target_met=target_met)
-        res = timed_starts[c][1][f"sequential VMC, published, N={SEED_NODES}"]
+        res = timed_starts[c][1][f"sequential VMC, published, N={SEED_NODES}"]   # the ensemble's best member
         a = problems[c].assess(res)
         flyable[str(c)] = dict(guidance=guidance_record(res.guidance),
                                yardstick_guidance=guidance_record(best_res[c].guidance),
@@ -239,7 +309,9 @@ def main(repeats: int = 3) -> None:
                                cost_reint=a.cost, pos_error=a.pos_error,
                                vel_error=a.vel_error, terminal_ok=a.terminal_ok, rate_max_deg=math.degrees(a.rate_max),
                                load_ok=a.load_ok, yardstick_without_svmc=pipeline[str(c)]["yardstick_without_svmc"],
-                               yardstick_all=y["all"]["cost"], pipeline="sequential VMC as published (N = 20) + polish")
+                               yardstick_all=y["all"]["cost"],
+                               pipeline=f"sequential VMC as published (N = 20) + polish, best of {ENSEMBLE_PIPELINE} "
+                                        "perturbed starts")
         log(f"case {c} pipeline: " + "; ".join(f"{r['row']} {r['cost_reint']:.1f} in {r['wall']:.2f} s" for r in out)
             + f"; target met {target_met}")
     # ---- 5. Pareto points (case 4) -----------------------------------------------------------------------
@@ -252,7 +324,7 @@ def main(repeats: int = 3) -> None:
                                                                             "pos_error", "vel_error", "terminal_ok")}))
     for n in TABLE_3_3_NODES:
         seed = vmc_res[("published", c, n)]
-        res, tm = timed(repeats, polish, problems[c], seed)
+        res, tm = timed(repeats, polish, problems[c], seed, flown=True)
         v = t33["published"][str(c)][str(n)]
         pareto.append(dict(method="VMC published + polish", N=n, wall=v["wall"] + tm["wall"],
                            solver=v["solver"] + tm["solver"], cost_reint=res.cost_reintegrated,
@@ -265,14 +337,17 @@ def main(repeats: int = 3) -> None:
                                                                           "vel_error", "terminal_ok")}))
     for mesh in MESHES:
         opts = replace(YARDSTICK_OPTIONS, n_intervals=mesh)
-        res, tm = timed(repeats, solve_reference, problems[c], opts)
+        res, tm = timed(repeats, solve_reference, problems[c], opts, flown=True)
         pareto.append(dict(method="reference (cold)", N=mesh + 1, n_intervals=mesh, wall=tm["wall"],
                            solver=tm["solver"], build=builds[mesh], cost_reint=res.cost_reintegrated,
                            pos_error=res.terminal_errors[0], vel_error=res.terminal_errors[1],
                            terminal_ok=res.terminal_ok, success=res.success, iterations=res.iterations))
         log(f"reference {mesh} intervals: wall {tm['wall']:.2f} s, flown {res.cost_reintegrated:.1f}, {res.message}")
     # ---- write ------------------------------------------------------------------------------------------
-    settings = dict(repeats=repeats, cases=list(TABLE_3_3_CASES), nodes=list(TABLE_3_3_NODES), seed_nodes=SEED_NODES,
+    settings = dict(repeats=repeats, ensemble_table=ENSEMBLE_TABLE, ensemble_dip5=ENSEMBLE_DIP5,
+                    ensemble_pipeline=ENSEMBLE_PIPELINE,
+                    landing_tol=LANDING_TOL, cases=list(TABLE_3_3_CASES), nodes=list(TABLE_3_3_NODES),
+                    seed_nodes=SEED_NODES,
                     pareto_case=PARETO_CASE, meshes=list(MESHES), reference_intervals=YARDSTICK_OPTIONS.n_intervals,
                     to_within=TO_WITHIN, problem=problems[1].label,
                     configurations={k: v.description for k, v in CONFIGURATIONS.items()})

@@ -17,7 +17,7 @@ of part 1) and ``data/flyable_guidance.json`` (the guidance of Chapter 3); write
 * ``why`` (this book's analysis of why the flights fail their criteria): per controller, where the
   largest settled pointing error and the largest demanded gimbal rate occur, the pointing error split
   into the reference model's designed lag and the tracking error against the reference model's
-  response (:func:`lvlib.flight.reference_tracking`), the command's own rate and corners;
+  response (:func:`lvlib.experiments.tracking.reference_tracking`), the command's own rate and corners;
 * ``handover``: the ramped hand-over variant (:func:`lvlib.experiments.flight_study.ramped_simulator`,
   at the command-rate bound of Chapter 3) flown with the same controllers and criteria.
 
@@ -35,6 +35,7 @@ import numpy as np
 import lvlib.flight as lf
 from lvlib.experiments import flight_study as fs
 from lvlib.experiments.provenance import provenance, write_json
+from lvlib.experiments.tracking import reference_tracking
 from lvlib.experiments.vmc_study import table33_cell
 from lvlib.util.report import print_table
 from lvlib.util.threads import single_thread_blas
@@ -92,7 +93,7 @@ def _why(flight: lf.Flight6, plan: lf.CommandPlan, M, history: bool) -> dict:
     """Where and why one flight misses the criteria (degrees, seconds)."""
     t, o = flight.t, flight.outputs
     t_set = plan.t0 + lf.CRITERIA.settle_after_turn
-    tb = lf.reference_tracking(M, flight, t_set)
+    tb = reference_tracking(M, flight, t_set)
     sm = tb.summary()
     e_set = np.maximum(np.abs(o["error_pitch"]), np.abs(o["error_yaw"]))
     err, t_err = _argmax_after(t, e_set, t_set)

@@ -20,10 +20,11 @@ ROOT = Path(__file__).resolve().parents[1]
 #: (script, arguments), in the order they run; a script that reads another's output comes after it
 JOBS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("calibration_sensitivity", ()),
+    ("vmc_perturbation", ()),
+    ("bench_methods", ()),               # writes flyable_guidance.json, which the next three read
+    ("pipeline_jitter", ()),             # the pipeline rows again on a second ensemble (reads methods_timing.json)
     ("vmc_cases", ()),
     ("vmc_sweeps", ()),
-    ("vmc_perturbation", ()),
-    ("bench_methods", ()),
     ("bench_control", ()),
     ("bench_hinf", ("--precompute",)),
     ("scorecard_sensitivity", ()),

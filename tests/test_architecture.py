@@ -202,3 +202,51 @@ def test_public_callables_document_their_parameters(qualname):
 def test_all_modules_import():
     for info in pkgutil.walk_packages(lvlib.__path__, "lvlib."):
         importlib.import_module(info.name)
+
+
+def test_import_lvlib_is_light():
+    """``import lvlib`` loads neither Dask nor pyarrow (nor the flight layer): the campaign's and the
+    flight's verbs are offered by the facade and imported on first use."""
+    import subprocess
+    import sys
+
+    code = ("import sys, lvlib; print(sorted(m for m in ('dask', 'distributed', 'pyarrow', 'lvlib.flight', "
+            "'lvlib.campaign', 'lvlib.experiments') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
+    assert out == "[]", f"import lvlib imported {out}"
+
+
+def test_facade_lists_every_layer_and_offers_the_flight_and_campaign_verbs():
+    import lvlib.campaign
+    import lvlib.flight
+
+    doc = lvlib.__doc__
+    missing = [p for p in LAYER if f":mod:`lvlib.{p}`" not in doc]
+    assert not missing, f"help(lvlib) does not list {missing}"
+    assert lvlib.flight_simulator is lvlib.flight.flight_simulator
+    assert lvlib.run_campaign is lvlib.campaign.run_campaign
+    assert {"flight_simulator", "nominal_flight", "run_campaign", "default_spec"} <= set(dir(lvlib))
+    undocumented = [n for n in lvlib.__all__ if f"``{n}``" not in doc]
+    assert not undocumented, f"facade names not in help(lvlib): {undocumented}"
+
+
+def test_pyproject_declares_every_runtime_import_and_one_version():
+    """``pip install .`` gives a library that imports: every third-party package lvlib imports (function-level
+    imports included) is a dependency of ``pyproject.toml``; the version is ``lvlib.__version__`` alone."""
+    import re
+    import sys
+    import tomllib
+
+    meta = tomllib.loads((ROOT.parent / "pyproject.toml").read_text())["project"]
+    declared = {re.split(r"[<>=!~\[ ;]", d, maxsplit=1)[0].lower().replace("-", "_") for d in meta["dependencies"]}
+    imported = set()
+    for _, path in MODULES:
+        for _, mod, _, level in _imports(path):
+            top = mod.split(".")[0]
+            if not level and top and top != "lvlib" and top not in sys.stdlib_module_names:
+                imported.add(top.lower())
+    assert not imported - declared, f"imported by lvlib, not declared in pyproject.toml: {sorted(imported - declared)}"
+    assert "version" not in meta and meta.get("dynamic") == ["version"]
+    from importlib import metadata
+
+    assert metadata.version("lvlib") == lvlib.__version__

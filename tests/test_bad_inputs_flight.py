@@ -14,8 +14,10 @@ import numpy as np
 import pytest
 from badinput import Bad, run
 
+import lvlib
 import lvlib.flight as lf
 from lvlib.experiments import flight_study as fs
+from lvlib.experiments import tracking as tr
 from lvlib.experiments.vmc_study import flyable_guidance
 from lvlib.models.rigid6 import Perturbation6, Rigid6Model
 from lvlib.models.scenario import default_scenario
@@ -47,6 +49,13 @@ def _with(i, v):
 
 F = "lvlib.flight."
 CASES = [
+    # one call to a simulator
+    Bad(F + "assembly.flight_simulator", lambda: lf.flight_simulator("case 4", G, K1), "scenario", TypeError),
+    Bad(F + "assembly.flight_simulator", lambda: lf.flight_simulator(SC, "guidance", K1), "guidance", TypeError,
+        label="guidance"),
+    Bad(F + "assembly.flight_simulator", lambda: lf.flight_simulator(SC, G, K_SISO), "controller",
+        label="controller"),
+    Bad(F + "assembly.flight_simulator", lambda: lf.flight_simulator(SC, G, K1, dt=0.0), "dt", label="dt"),
     # specification
     Bad(F + "params.Actuator", lambda: lf.Actuator(rate_max=0.0), "rate_max"),
     Bad(F + "params.Actuator", lambda: lf.Actuator(omega="fast"), "omega", TypeError, label="type"),
@@ -128,16 +137,11 @@ CASES = [
         label="plan"),
     Bad(F + "miss.MissDecomposition", lambda: lf.MissDecomposition(np.zeros(2), np.zeros(3), {}, {}, 0.05),
         "r_target"),
-    # why a flight misses its attitude bound (this book's analysis)
+    # the ramped hand-over (this book's variant of the command)
     Bad(F + "handover.ramped_handover", lambda: lf.ramped_handover("plan"), "plan", TypeError),
     Bad(F + "handover.ramped_handover", lambda: lf.ramped_handover(PLAN, rate=0.0), "rate", label="rate"),
     Bad(F + "handover.ramped_handover", lambda: lf.ramped_handover(PLAN, rate=1e-6), "rate", label="never joins"),
     Bad(F + "handover.handover_join_times", lambda: lf.handover_join_times(PLAN, rate=np.nan), "rate"),
-    Bad(F + "handover.reference_tracking", lambda: lf.reference_tracking(K1, None, 15.0), "M"),
-    Bad(F + "handover.reference_tracking", lambda: lf.reference_tracking(control.tf([4.0], [1.0, 3.6, 4.0]), "f", 15.0),
-        "flight", TypeError, label="flight"),
-    Bad(F + "handover.TrackingBreakdown", lambda: lf.TrackingBreakdown(np.zeros(3), np.zeros((2, 3)),
-                                                                      np.zeros((2, 3)), np.zeros((1, 3)), 0.0), "m"),
 ]
 
 #: the book's harness (lvlib.experiments.flight_study): kept apart from CASES while the module is not
@@ -152,6 +156,16 @@ HARNESS_CASES = [
         label="controller"),
     Bad("lvlib.experiments.flight_study.history", lambda: fs.history(None, step=0), "step"),
     Bad("lvlib.experiments.flight_study.ramped_simulator", lambda: fs.ramped_simulator("pid"), "controller"),
+    # the facade's verb for the book's nominal flight
+    Bad("lvlib.nominal_flight", lambda: lvlib.nominal_flight(5), "case"),
+    Bad("lvlib.nominal_flight", lambda: lvlib.nominal_flight(4, "pid"), "controller", label="controller"),
+    # the book's tracking analysis
+    Bad("lvlib.experiments.tracking.reference_tracking", lambda: tr.reference_tracking(K1, None, 15.0), "M"),
+    Bad("lvlib.experiments.tracking.reference_tracking",
+        lambda: tr.reference_tracking(control.tf([4.0], [1.0, 3.6, 4.0]), "f", 15.0), "flight", TypeError,
+        label="flight"),
+    Bad("lvlib.experiments.tracking.TrackingBreakdown", lambda: tr.TrackingBreakdown(np.zeros(3), np.zeros((2, 3)),
+                                                                      np.zeros((2, 3)), np.zeros((1, 3)), 0.0), "m"),
 ]
 
 
@@ -171,5 +185,6 @@ def test_every_flight_callable_has_a_case():
     covered = {c.target for c in CASES + HARNESS_CASES}
     names = {f"{o.__module__}.{o.__qualname__}" for o in (getattr(lf, n) for n in lf.__all__) if callable(o)
              and not inspect.isclass(o) or inspect.isclass(o) and o.__module__.startswith("lvlib")}
-    names |= {f"{o.__module__}.{o.__qualname__}" for o in (getattr(fs, n) for n in fs.__all__) if callable(o)}
+    names |= {f"{o.__module__}.{o.__qualname__}" for m in (fs, tr) for o in (getattr(m, n) for n in m.__all__)
+              if callable(o)}
     assert not names - covered - set(NO_INPUT), sorted(names - covered - set(NO_INPUT))

@@ -1,9 +1,10 @@
 """Every public callable has at least one bad-input case, so no function arrives without one.
 
 The public callables are those of the facade (``lvlib.__all__``) and of each subpackage's ``__all__``
-(for :mod:`lvlib.experiments`, of each module it lists).  Cases live in ``tests/test_bad_inputs_*.py``
-(lists named ``CASES`` or ``*_CASES`` of :class:`badinput.Bad`).  A callable that takes no input a user
-could get wrong is listed in ``NO_INPUT`` (here or in the case module) with the reason.
+(for :mod:`lvlib.experiments`, of each module it lists).  A case may also target a helper a package does
+not re-export, if its module lists it in ``__all__`` (imported by module path).  Cases live in
+``tests/test_bad_inputs_*.py`` (lists named ``CASES`` or ``*_CASES`` of :class:`badinput.Bad`).  A callable
+that takes no input a user could get wrong is listed in ``NO_INPUT`` (here or in the case module) with the reason.
 """
 from __future__ import annotations
 
@@ -22,6 +23,9 @@ NO_INPUT: dict[str, str] = {
     "lvlib.models.aerodynamics.default_aero_table": "takes no arguments",
     "lvlib.models.scenario.assumptions": "takes no arguments",
     "lvlib.util.threads.single_thread_blas": "takes no arguments",
+    "lvlib.experiments.provenance.arithmetic": "takes no arguments",
+    **{f"lvlib.experiments.provenance.{n}": "any object is valid input: what is not a non-finite float (or its "
+       "string) passes through unchanged" for n in ("encode_nonfinite", "decode_nonfinite")},
     **{f"lvlib.models.{n}": "result record built by the library, not user input" for n in (
         "aerodynamics.AirData", "atmosphere.AtmosphereState", "dynamics.Attitude", "dynamics.FlightState3",
         "dynamics.Forces3", "scenario.Assumption")},
@@ -91,7 +95,23 @@ def test_every_public_callable_has_a_bad_input_case():
     assert not missing, f"{len(missing)} public callables without a bad-input case:\n" + "\n".join(missing)
 
 
+def module_api(target: str) -> bool:
+    """Whether ``target`` (``lvlib.<module>.<name>``) is in its module's ``__all__``: the module-level API a
+    package does not re-export (helpers imported by module path, e.g. ``lvlib.control.lti.abcd``)."""
+    mod, _, name = target.rpartition(".")
+    while mod:
+        try:
+            m = importlib.import_module(mod)
+        except ImportError:
+            mod, _, outer = mod.rpartition(".")
+            name = f"{outer}.{name}"
+            continue
+        head = name.split(".")[0]
+        return head in getattr(m, "__all__", ()) and callable(getattr(m, head, None))
+    return False
+
+
 def test_cases_name_existing_public_callables():
     public = public_callables()
-    stray = sorted({c.target for c in all_cases()} - set(public))
-    assert not stray, f"cases for names that are not public callables: {stray}"
+    stray = sorted(t for t in {c.target for c in all_cases()} - set(public) if not module_api(t))
+    assert not stray, f"cases for names that are neither public callables nor in their module's __all__: {stray}"

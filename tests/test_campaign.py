@@ -106,8 +106,20 @@ def test_flight_alone_equals_flight_in_batch():
             assert np.array_equal(alone[c], whole[c][i:i + 1], equal_nan=True), c
 
 
-def test_batches_do_not_depend_on_workers():
-    assert batch_bounds(95, 20) == [(0, 20), (20, 40), (40, 60), (60, 80), (80, 95)]
+def test_batch_bounds_cover_every_flight_once_in_order():
+    """For every N and batch size: ceil(N / b) consecutive half-open ranges, each of b flights but the
+    last (1 .. b), covering 0 .. N-1 exactly once; and the serial campaign does not depend on b."""
+    for n in (1, 2, 19, 20, 21, 95, 100, 101):
+        for b in (1, 3, 19, 20, 21, 200):
+            bounds = batch_bounds(n, b)
+            assert len(bounds) == -(-n // b), (n, b)
+            flights = np.concatenate([np.arange(s, e) for s, e in bounds])
+            np.testing.assert_array_equal(flights, np.arange(n))
+            sizes = [e - s for s, e in bounds]
+            assert all(k == b for k in sizes[:-1]) and 1 <= sizes[-1] <= b, (n, b, sizes)
+    ref = serial(41, 41)
+    for b in (1, 8, 40):
+        assert all(np.array_equal(serial(41, b)[c], ref[c], equal_nan=True) for c in COLUMNS), b
     with pytest.raises(ValueError, match="n_flights"):
         batch_bounds(0, 20)
 
@@ -121,7 +133,7 @@ def test_one_and_two_workers_identical(tmp_path):
     assert np.array_equal(r1.index, np.arange(n)) and np.array_equal(r2.index, np.arange(n))
     assert np.array_equal(r1.params, r2.params) and np.array_equal(r1.params, sample(SPEC, np.arange(n), SEED))
     assert same(r1, ref) and same(r2, ref)
-    pids = {v["pid"] for v in json.loads((tmp_path / "w2" / "manifest.json").read_text())["timing"].values()}
+    pids = {v["pid"] for v in json.loads((tmp_path / "w2" / "_manifest.json").read_text())["timing"].values()}
     assert len(pids) == 2                                       # both workers flew
     again = load_campaign(tmp_path / "w2", SPEC)
     assert same(again, ref) and again.n_computed == 0

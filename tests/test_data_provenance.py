@@ -37,3 +37,26 @@ def test_data_file_records_its_provenance_and_is_fresh(path):
     stale = stale_modules(rec)
     assert not stale, (f"{path.name} is stale: these sources changed since it was computed "
                        f"(recorded hash, current hash): {stale}; regenerate with `make data`")
+
+
+@pytest.mark.parametrize("path", DATA, ids=[p.name for p in DATA])
+def test_data_file_is_strict_json(path):
+    """Readable by any JSON reader: no bare NaN or Infinity (they are written as strings, see write_json)."""
+    def bare(token):
+        raise AssertionError(f"{path.name} holds a bare {token}, which is not JSON; regenerate it with `make data`")
+
+    json.loads(path.read_text(), parse_constant=bare)
+
+
+def test_nonfinite_floats_round_trip_as_strings(tmp_path):
+    import math
+
+    from lvlib.experiments.provenance import provenance, read_json, write_json
+
+    payload = {"t": [1.5, math.inf, -math.inf], "cost": {"never": math.nan}, "label": "Infinity or not"}
+    f = write_json(tmp_path / "x.json", payload, provenance(ROOT / "scripts" / "make_data.py"))
+    raw = json.loads(f.read_text(), parse_constant=lambda t: pytest.fail(f"bare {t}"))
+    assert raw["t"] == [1.5, "Infinity", "-Infinity"] and raw["cost"]["never"] == "NaN"
+    back = read_json(f)
+    assert back["t"][0] == 1.5 and back["t"][1] == math.inf and back["t"][2] == -math.inf
+    assert math.isnan(back["cost"]["never"]) and back["label"] == "Infinity or not"

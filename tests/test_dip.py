@@ -75,3 +75,36 @@ def test_dip_nonconvergence_is_reported(sc1):
     assert not r.success
     assert r.reintegration is None and np.isnan(r.cost_reintegrated)
     assert r.reintegration_error == "not requested" and not r.terminal_ok
+
+
+def test_dip_shooting_step_is_the_generic_rk4_step():
+    """DIP's CasADi RK4 graph against :func:`lvlib.trajectory.rk4_step` on eq. 3.18 (the compiled NumPy
+    right-hand side of the re-integration), the commands linear between the nodes: on DIP's own grid the two
+    give the same states to rounding (a wrong stage or command would show at metres)."""
+    import casadi as ca
+
+    from lvlib.models.dynamics import initial_state, rhs3_function
+    from lvlib.trajectory import rk4_step
+
+    sc = default_scenario(4)
+    n = 6
+    nlp = build_dip_nlp(sc, n, DIPOptions(step=2.0))
+    tn, tg = nlp["t_nodes"], nlp["t_grid"]
+    th = np.deg2rad(np.linspace(2.0, 60.0, n))
+    ps = np.deg2rad(np.array([1.0, 3.0, -2.0, 0.5, 4.0, 2.0]))
+    z = np.concatenate([th, ps, [0.0]])
+    X = np.asarray(ca.Function("states", [nlp["z"]], [nlp["states"]])(z))
+    F = rhs3_function(sc)
+
+    def f(t, x):
+        return np.asarray(F(t, x, np.interp(t, tn, th), np.interp(t, tn, ps))).ravel()
+
+    x = np.concatenate(initial_state(sc))
+    ref = [x]
+    for k in range(tg.size - 1):
+        x = rk4_step(f, tg[k], x, tg[k + 1] - tg[k])
+        ref.append(x)
+    ref = np.array(ref).T
+    assert np.linalg.norm(ref[:3, -1] - ref[:3, 0]) > 1e4           # the vehicle flew
+    np.testing.assert_allclose(X[:3], ref[:3], rtol=1e-10, atol=1e-6)
+    np.testing.assert_allclose(X[3:], ref[3:], rtol=1e-10, atol=1e-8)

@@ -45,9 +45,26 @@ def test_every_named_design_stabilizes_the_nominal_plant(name):
     assert closed_loop_stable(G, Kn)                       # control.feedback, not lvlib
 
 
-def test_comparison_designs_order():
-    names = [d.name for d in t42.comparison_designs(P, alternatives=False)]
-    assert names == ["H-inf set 1", "H-inf set 2", "LQI PI2", "two-loop"]
+def test_comparison_designs_are_the_rows_they_name():
+    """Each design, closed with the nominal plant, has python-control's margins (control_reference, no
+    lvlib) equal to the nominal margins data/hinf_robustness.json records under its name, in the
+    data file's (table) order; an H-infinity design's order is the plant's 10 plus its weights' (W_p 1
+    or 2, W_u 3, M 2) and the LQI design has the integrator pole at 0."""
+    import json
+
+    from lvlib.experiments.provenance import ROOT
+
+    recorded = json.loads((ROOT / "data" / "hinf_robustness.json").read_text())["designs"]
+    designs = t42.comparison_designs(P, alternatives=True)
+    assert [d.name for d in designs] == list(recorded)
+    for d in designs:
+        m = reference_margins(reference_loop(G, d.K))
+        grm, gm, pm = recorded[d.name]["nominal"]
+        assert (m.grm_db, m.gm_db, m.pm_deg) == pytest.approx((grm, gm, pm), abs=0.02), d.name
+        if d.name.startswith("H-inf"):
+            assert d.K.nstates == 10 + int(d.name.split()[2]) + 3 + 2, d.name
+        if d.name.startswith("LQI"):
+            assert np.min(np.abs(d.K.poles())) < 1e-9, d.name
 
 
 def test_verdict_labels():

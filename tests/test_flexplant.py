@@ -108,16 +108,56 @@ def test_one_builder_single_is_batch_of_one():
         fp.pitch_plant(fp.param_vector(P))
 
 
-def test_named_indices_match_state_and_parameter_names():
-    assert fp.STATE_NAMES[fp.X_THETA_DOT] == "theta_dot" and fp.STATE_NAMES[fp.X_THETA] == "theta"
-    assert fp.STATE_NAMES[fp.X_DELTA_DOT] == "delta_dot" and fp.STATE_NAMES[fp.X_DELTA] == "delta"
-    for i in range(3):
-        assert fp.STATE_NAMES[fp.X_MODE_RATE[i]] == f"thb{i + 1}_dot"
-        assert fp.STATE_NAMES[fp.X_MODE[i]] == f"thb{i + 1}"
-        assert fp.PARAM_NAMES[fp.P_K[i]] == f"K{i + 1}"
-        assert fp.PARAM_NAMES[fp.P_OMEGA[i]] == f"omega{i + 1}"
-        assert fp.PARAM_NAMES[fp.P_ZETA[i]] == f"zeta{i + 1}"
-    assert fp.PARAM_NAMES[fp.P_MU_ALPHA] == "mu_alpha" and fp.PARAM_NAMES[fp.P_MU_C] == "mu_c"
+def _eigvec(A, lam):
+    """The unit eigenvector of A for the eigenvalue nearest lam."""
+    ev, V = np.linalg.eig(A)
+    j = int(np.argmin(np.abs(ev - lam)))
+    return ev[j], V[:, j] / np.linalg.norm(V[:, j])
+
+
+def test_named_states_and_parameters_carry_their_dynamics():
+    """Each named state behaves as its name says (by name and by index constant): the rigid pole
+    +sqrt(mu_alpha) moves only theta and theta_dot, with theta_dot = lambda theta; bending pole i only
+    thb_i and thb_i_dot, likewise; the actuator input enters delta_dot with omega_act^2, and delta_dot =
+    lambda delta at the actuator pole; theta_m = theta + sum thb_i.  Each named parameter, changed in
+    the parameter vector alone, moves the pole it names."""
+    A, B, C, _ = (np.asarray(M) for M in fp.plant_matrices(P))
+    name = {n: i for i, n in enumerate(fp.STATE_NAMES)}
+    consts = {"theta_dot": fp.X_THETA_DOT, "theta": fp.X_THETA, "delta_dot": fp.X_DELTA_DOT, "delta": fp.X_DELTA,
+              **{f"thb{i + 1}_dot": fp.X_MODE_RATE[i] for i in range(3)},
+              **{f"thb{i + 1}": fp.X_MODE[i] for i in range(3)}}
+    for idx in (name, consts):
+        pairs = [("theta", np.sqrt(P.mu_alpha))] + \
+                [(f"thb{i + 1}", -P.zeta[i] * P.omega[i] + 1j * P.omega[i] * np.sqrt(1 - P.zeta[i] ** 2))
+                 for i in range(3)]
+        for x, lam in pairs:
+            lam_got, v = _eigvec(A, lam)
+            assert abs(lam_got - lam) < 1e-8 * abs(lam)
+            own = [idx[x], idx[x + "_dot"]]
+            assert np.linalg.norm(np.delete(v, own)) < 1e-9, x             # nothing else moves
+            assert v[idx[x + "_dot"]] == pytest.approx(lam * v[idx[x]], rel=1e-9), x
+        lam_a = -P.zeta_act * P.omega_act + 1j * P.omega_act * np.sqrt(1 - P.zeta_act ** 2)
+        lam_got, v = _eigvec(A, lam_a)
+        assert v[idx["delta_dot"]] == pytest.approx(lam_got * v[idx["delta"]], rel=1e-9)
+        np.testing.assert_array_equal(np.nonzero(B[:, 0])[0], [idx["delta_dot"]])
+        assert B[idx["delta_dot"], 0] == pytest.approx(P.omega_act ** 2)
+        np.testing.assert_array_equal(np.sort(np.nonzero(C[0])[0]),
+                                      np.sort([idx["theta"], idx["thb1"], idx["thb2"], idx["thb3"]]))
+    # parameters, by name and by index constant
+    pidx = {n: i for i, n in enumerate(fp.PARAM_NAMES)}
+    for by in (pidx, {"mu_alpha": fp.P_MU_ALPHA, **{f"omega{i + 1}": fp.P_OMEGA[i] for i in range(3)},
+                      **{f"zeta{i + 1}": fp.P_ZETA[i] for i in range(3)}}):
+        for key, field, i, factor in (("mu_alpha", "mu_alpha", None, 1.3), ("omega1", "omega", 0, 1.1),
+                                      ("omega3", "omega", 2, 0.9), ("zeta2", "zeta", 1, 1.5)):
+            v = fp.param_vector(P)
+            v[by[key]] *= factor
+            A2 = fp.plant_matrices_batch(v[None, :], (P.omega_act, P.zeta_act))[0][0]
+            q = P.replace(**{field: getattr(P, field) * factor if i is None else
+                             tuple(x * (factor if j == i else 1.0) for j, x in enumerate(getattr(P, field)))})
+            ref = np.sort_complex(np.linalg.eigvals(np.asarray(fp.plant_matrices(q)[0])))
+            np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(A2)), ref, rtol=1e-9, err_msg=key)
+    assert fp.param_vector(P)[pidx["mu_c"]] == P.mu_c and fp.param_vector(P)[fp.P_MU_C] == P.mu_c
+    assert all(fp.param_vector(P)[pidx[f"K{i + 1}"]] == P.K[i] == fp.param_vector(P)[fp.P_K[i]] for i in range(3))
     # the parameter vector of a plant is read back by perturbed_params at delta = 0
     assert un.perturbed_params(P, np.zeros(11)) == P
 

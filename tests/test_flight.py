@@ -1,18 +1,21 @@
 """The 6-DOF closed-loop flight (lvlib.flight) on the book's case-4 simulator.
 
 References: Chapter 4's bending data (K_i, omega_i, zeta_i of :data:`lvlib.control.params.PLANT`)
-against the 6-DOF model's Jacobian and the RK4 step's own modal response; the flight at half the
-integration step (convergence); each flight of a batch against the same flight alone; the terminal
-miss decomposition's identity and a flight that holds the command exactly; a flight that cannot be
-controlled (a failure with reason and time, kept in the batch); pickling.
+against the 6-DOF model's Jacobian; one bending mode and one actuator flown through the real step
+against scipy's ``solve_ivp``; the flight at half the integration step (convergence); each flight of
+a batch against the same flight alone; the terminal miss decomposition's identity and a flight that
+holds the command exactly; a flight that cannot be controlled (a failure with reason and time, kept
+in the batch); pickling.
 """
 from __future__ import annotations
 
 import pickle
 from dataclasses import replace
 
+import control
 import numpy as np
 import pytest
+from scipy.integrate import solve_ivp
 
 import lvlib.flight as lf
 from lvlib.control import params as cp
@@ -76,27 +79,102 @@ def test_modal_data_reproduce_chapter_4_bending(sim):
     np.testing.assert_allclose(model.modes.psi_yaw * acc_y * MODAL_REFERENCE["thrust"] / T, cp.PLANT.K, rtol=1e-5)
 
 
-def test_rk4_step_resolves_the_third_bending_mode(sim):
-    """The RK4 amplification of the third mode at the flight's step: frequency and damping kept."""
-    h = sim.plan.dt / sim.options.substeps
-    w, z = cp.PLANT.omega[2], cp.PLANT.zeta[2]
-    lam = complex(-z * w, w * np.sqrt(1 - z * z))
-    q = lam * h
-    R = 1 + q + q ** 2 / 2 + q ** 3 / 6 + q ** 4 / 24
-    lam_h = np.log(R) / h
-    assert abs(abs(lam_h) / w - 1) < 1e-3
-    assert abs(-lam_h.real / abs(lam_h) / z - 1) < 0.05
+class _StartedFrom(lf.FlightSimulator):
+    """The simulator flown from a chosen state (``initial_state`` is the public hook ``fly`` starts from)."""
+
+    x0: np.ndarray | None = None
+
+    def initial_state(self) -> np.ndarray:
+        return super().initial_state() if self.x0 is None else self.x0.copy()
 
 
-def test_rigid_step_resolves_the_actuator(sim):
-    """The RK4 amplification of the actuator's poles (the fastest rigid-body input) at the rigid step."""
-    h = sim.plan.dt / sim.options.rigid_steps
+@pytest.fixture(scope="module")
+def open_loop():
+    """The real step on the shortest plan (10.5 s) with a constant first-order controller: ``x_c`` held,
+    ``u = x_c``; the tests compare its first second (200 samples).
+
+    ``x_c(0) = 0`` leaves the actuator at rest (the modes are then free: no lateral thrust); ``x_c(0) = u0``
+    holds a step command from the second sample on (one sample of computation delay)."""
+    dt = 1 / 200
+    plan = lf.command_plan(SC, fs.case4_guidance(), dt, t_end=10.5)
+    hold = control.ss([[0.0]], [[0.0, 0.0]], [[1.0]], [[0.0, 0.0]])
+    return _StartedFrom(fs.case4_model(), plan, lf.flight_controller(hold, dt, plan.t_end),
+                        lf.FlightOptions(backend="vm"))
+
+
+K1 = 201                                        # samples of the first second, t = 0 .. 1 s
+
+
+def _fly_from(sim, x0):
+    sim.x0 = x0
+    try:
+        return sim.fly()
+    finally:
+        sim.x0 = None
+
+
+@pytest.fixture(scope="module")
+def mode3_release(open_loop):
+    """The third pitch mode released from rest at eta_3 = 1e-3, gimbal at zero, through the real step:
+    the flight, the mode's state index, omega and zeta."""
+    sim = open_loop
+    x0 = sim.initial_state()
+    i3 = sim.model.state.eta_z.start + 2
+    x0[i3] = 1e-3
+    return _fly_from(sim, x0), i3, sim.model.modes.omega[2], sim.model.modes.zeta[2]
+
+
+def test_flown_bending_mode_matches_solve_ivp(open_loop, mode3_release):
+    """The third pitch mode released from rest at eta_3 = 1e-3 with the gimbal at zero, through the real
+    step: ``eta'' + 2 zeta omega eta' + omega^2 eta = 0`` integrated by scipy (DOP853, rtol 1e-11).  RK4 at
+    omega h = 0.41 adds about 0.7 % to the damping and shifts the frequency by about 2e-4 (FlightOptions):
+    after 26 cycles the flown mode is within 2 % of the amplitude (0.8 % measured); the
+    other modes stay at zero."""
+    sim = open_loop
+    st = sim.model.state
+    f, i3, w, z = mode3_release
+    assert not f.failed
+    np.testing.assert_array_equal(f.state[:, sim.layout.actuator], 0.0)        # no command, gimbal at rest
+    assert (w, z) == (cp.PLANT.omega[2], cp.PLANT.zeta[2])
+    ref = solve_ivp(lambda t, y: [y[1], -2 * z * w * y[1] - w * w * y[0]], (0.0, f.t[K1 - 1]), [1e-3, 0.0],
+                    method="DOP853", t_eval=f.t[:K1], rtol=1e-11, atol=1e-16)
+    assert np.max(np.abs(f.state[:K1, i3] - ref.y[0])) < 0.02 * 1e-3
+    assert np.max(np.abs(f.state[:K1, st.eta_z_dot.start + 2] - ref.y[1])) < 0.02 * 1e-3 * w
+    others = [j for j in range(st.eta_z.start, st.eta_y_dot.stop) if j not in (i3, st.eta_z_dot.start + 2)]
+    np.testing.assert_array_equal(f.state[:, others], 0.0)
+
+
+def test_flown_actuator_matches_solve_ivp(open_loop):
+    """A held step command of 0.2 deg through the real step (actuator eq. 4.6 below its rate limit):
+    ``delta'' = omega_a^2 (delta_c - delta) - 2 zeta_a omega_a delta'`` integrated by scipy from the
+    command the flight logged; RK4 at omega_a h = 0.075 agrees to 2e-6 of the step (2e-7 measured)."""
+    sim = open_loop
+    u0 = np.deg2rad(0.2)
+    x0 = sim.initial_state()
+    x0[sim.layout.controller_pitch] = u0
+    f = _fly_from(sim, x0)
+    assert f.t.size > K1                     # open loop the attitude diverges, but seconds later
+    dc = f.outputs["delta_cmd_y"][:K1]
+    assert dc[0] == 0.0 and np.all(np.abs(dc[1:]) == u0)                        # held from t_1
     p = lf.FlightParams.nominal(SC).vector()
-    w, z = p[N("act_omega")], p[N("act_zeta")]
-    lam = complex(-z * w, w * np.sqrt(1 - z * z))
-    q = lam * h
-    R = 1 + q + q ** 2 / 2 + q ** 3 / 6 + q ** 4 / 24
-    assert abs(np.log(R) / h / lam - 1) < 1e-4
+    wa, za, rmax = p[N("act_omega")], p[N("act_zeta")], p[N("rate_max")]
+    t = f.t[:K1]
+
+    def rhs(tt, y):
+        c = dc[min(int(np.floor(tt / sim.plan.dt + 1e-9)), dc.size - 1)]
+        return [y[1], wa * wa * (c - y[0]) - 2 * za * wa * y[1]]
+
+    y, ys = np.zeros(2), [np.zeros(2)]
+    for k in range(t.size - 1):                                  # one solve per sample: the command is ZOH
+        y = solve_ivp(rhs, (t[k], t[k + 1]), y, method="DOP853", rtol=1e-12, atol=1e-16).y[:, -1]
+        ys.append(y)
+    ref = np.array(ys)
+    a = f.state[:K1, sim.layout.actuator]
+    assert np.max(np.abs(wa / (2 * za) * (dc - a[:, 0]))) < rmax                 # below the rate limit
+    assert abs(a[-1, 0] - dc[-1]) < 1e-3 * u0                                    # settled on the command
+    assert np.max(np.abs(a[:, 0] - ref[:, 0])) < 2e-6 * u0
+    assert np.max(np.abs(a[:, 1] - ref[:, 1])) < 2e-6 * u0 * wa
+    np.testing.assert_array_equal(a[:, 2:], 0.0)                                  # yaw not commanded
 
 
 def test_nominal_flight_reaches_t_f_and_meets_the_load_bound(nominal):
@@ -186,3 +264,36 @@ def test_virtual_machine_and_compiled_step_agree(sim):
     np.testing.assert_allclose(a.state[-1], b.state[-1], rtol=1e-9, atol=1e-9)
     for m in lf.MONITORS:
         assert a.monitors[m] == pytest.approx(b.monitors[m], rel=1e-9, abs=1e-12), m
+
+
+def test_flown_bending_mode_is_the_generic_rk4_step(open_loop, mode3_release):
+    """The flight's multirate fold, on a case it shares with the generic step: with the gimbal at rest a
+    bending mode is a free oscillator, and the fold's ``substeps`` steps of ``dt / substeps`` per sample are
+    then :func:`lvlib.trajectory.rk4_step` on ``eta'' + 2 zeta omega eta' + omega^2 eta = 0`` (agreement to
+    rounding, not to RK4's truncation error: a wrong stage would show at 1e-4 of the amplitude)."""
+    from lvlib.trajectory import rk4_step
+
+    sim = open_loop
+    st = sim.model.state
+    f, i3, w, z = mode3_release
+    n = sim.options.substeps
+    h = sim.plan.dt / n
+    y, ys = np.array([1e-3, 0.0]), [np.array([1e-3, 0.0])]
+    for _ in range(K1 - 1):
+        for _ in range(n):
+            y = rk4_step(lambda t, q: np.array([q[1], -2 * z * w * q[1] - w * w * q[0]]), 0.0, y, h)
+        ys.append(y)
+    ref = np.array(ys)
+    np.testing.assert_allclose(f.state[:K1, i3], ref[:, 0], rtol=0, atol=1e-12 * 1e-3)
+    np.testing.assert_allclose(f.state[:K1, st.eta_z_dot.start + 2], ref[:, 1], rtol=0, atol=1e-12 * 1e-3 * w)
+
+
+def test_flight_simulator_assembles_the_same_flight(sim, nominal):
+    """``lvlib.flight_simulator`` from the scenario, the guidance and the sampled schedule builds the book's
+    case-4 simulator piece by piece: the same flight, sample for sample."""
+    import lvlib
+
+    sim2 = lvlib.flight_simulator(SC, fs.case4_guidance(), sim.controller.schedule, dt=sim.plan.dt)
+    f = sim2.fly()
+    np.testing.assert_array_equal(f.t, nominal.t)
+    np.testing.assert_array_equal(f.state, nominal.state)

@@ -1,4 +1,5 @@
-"""This book's analysis of the flights' attitude failures (lvlib.flight.handover), without compiling a step.
+"""The ramped hand-over (lvlib.flight.handover) and the book's tracking analysis (lvlib.experiments.tracking),
+without compiling a step.
 
 References: the ramped hand-over against join times worked by hand for a constant and a ramping
 guidance; the reference-model response against the closed-form step response of
@@ -13,6 +14,7 @@ import numpy as np
 import pytest
 
 import lvlib.flight as lf
+from lvlib.experiments.tracking import reference_tracking
 from lvlib.experiments.vmc_study import flyable_guidance
 from lvlib.models.scenario import default_scenario
 
@@ -66,7 +68,7 @@ def test_reference_response_is_the_closed_form_step_and_ramp_lag():
     M = control.tf([w * w], [1.0, 2 * zeta * w, w * w])
     t = np.arange(0, 20.0 + 1e-9, 0.005)
     step = (t >= 1.0).astype(float)
-    tb = lf.reference_tracking(M, _flight(t, step, np.zeros_like(t)), 1.0)
+    tb = reference_tracking(M, _flight(t, step, np.zeros_like(t)), 1.0)
     s = np.clip(t - 1.0, 0, None)
     wd = w * np.sqrt(1 - zeta ** 2)
     exact = np.where(t >= 1.0, 1 - np.exp(-zeta * w * s) * (np.cos(wd * s) + zeta / np.sqrt(1 - zeta ** 2)
@@ -74,7 +76,7 @@ def test_reference_response_is_the_closed_form_step_and_ramp_lag():
     assert np.max(np.abs(tb.m[0] - exact)) < 5e-3                  # Tustin at 5 ms and the step's half sample
     assert np.allclose(tb.error_command, tb.lag + tb.error_reference, atol=1e-15)
     ramp = 0.5 * s
-    tr = lf.reference_tracking(M, _flight(t, ramp, ramp), 1.0)
+    tr = reference_tracking(M, _flight(t, ramp, ramp), 1.0)
     assert tr.lag[0, -1] == pytest.approx(0.5 * 2 * zeta / w, rel=1e-3)   # steady lag of a ramp
     assert np.max(np.abs(tr.error_command)) < 1e-15                      # y = r: no error against the command
     sm = tr.summary()

@@ -10,7 +10,6 @@ from lvlib.control import lqg
 from lvlib.control.hinf import (
     HINF_SETTINGS,
     HinfSettings,
-    _run_bounded,
     check_hinf_assumptions,
     design_2dof_hinf,
     generalized_plant,
@@ -20,7 +19,7 @@ from lvlib.control.hinf import (
 )
 from lvlib.control.lti import closed_loop_2dof, split_2dof
 from lvlib.control.margins import loop_margins
-from lvlib.control.params import PRIMARY_WU_READING, TWO_LOOP_WEIGHTS
+from lvlib.control.params import TWO_LOOP_WEIGHTS
 from lvlib.control.plant import PlantParams, pitch_plant, rigid_pitch_plant
 from lvlib.control.twoloop import (
     design_two_loop,
@@ -100,12 +99,25 @@ def test_primary_design_margins_by_python_control(G, n, grm_db, gm_db, pm_deg):
     assert (ref.grm_db, ref.gm_db, ref.pm_deg) == pytest.approx((grm_db, gm_db, pm_deg), abs=0.01)
 
 
-def test_primary_weight_set_is_the_declared_reading():
-    w = 1j * np.logspace(-3, 4, 50)
-    for n, build in ((1, weight_set_1), (2, weight_set_2)):
-        ws, ref = primary_weight_set(n), build(reading=PRIMARY_WU_READING)
-        for a, b in ((ws.W_p, ref.W_p), (ws.W_u, ref.W_u), (ws.M, ref.M)):
-            np.testing.assert_allclose(np.ravel(a(w)), np.ravel(b(w)), rtol=1e-12)
+def test_primary_weight_sets_are_the_printed_formulas_with_reciprocal_w_u():
+    """Eq. 4.29-4.33 written out here with the values printed in section 4.3.3, W_u read as the
+    reciprocal of the printed formula (``|W_u(0)| = eps_u``, ``|W_u(j inf)| = M_u``), and the model
+    reference ``omega_m^2 / (s^2 + 2 zeta_m omega_m s + omega_m^2)`` with zeta_m = 0.9, omega_m = 2."""
+    s = 1j * np.logspace(-3, 4, 50)
+
+    def w_u(M_u, omega_u, eps_u, k):                    # 1 / ((s / M_u^(1/k) + w_u) / (s + w_u eps_u^(1/k)))^k
+        return ((s + omega_u * eps_u ** (1 / k)) / (s / M_u ** (1 / k) + omega_u)) ** k
+
+    M = 4.0 / (s ** 2 + 3.6 * s + 4.0)
+    printed = {1: ((s / 3.0 + 0.8) / (s + 0.8 * 0.5), w_u(10.0, 25.0, 0.01, 3)),               # eq. 4.29, 4.30
+               2: ((s ** 2 + 3.511 * s + 0.5178) / (2.884 * s ** 2 + 2.027 * s + 0.01546),     # eq. 4.32
+                   w_u(10.0, 20.0, 0.01, 3))}                                                   # eq. 4.33
+    for n, (W_p, W_u) in printed.items():
+        ws = primary_weight_set(n)
+        for got, ref in ((ws.W_p, W_p), (ws.W_u, W_u), (ws.M, M)):
+            np.testing.assert_allclose(np.ravel(got(s)), ref, rtol=1e-12)
+        assert abs(ws.W_u(0)) == pytest.approx(0.01, rel=1e-12)            # eps_u at low frequency
+        assert abs(ws.W_u(1e9j)) == pytest.approx(10.0, rel=1e-6)          # M_u at high frequency
         assert ws.name == f"set {n} (primary)"
 
 
@@ -279,17 +291,17 @@ def test_inner_loop_must_be_stable():
         inner_plant(pitch_plant(), control.ss([], [], [], [[0.0]]))
 
 
-def _sleep(seconds):
-    time.sleep(seconds)
-    return 0
-
-
-def test_run_time_is_bounded():
-    """A child that outlives its bound raises TimeoutError naming the bound (the child's result is never
-    waited for); a child that finishes returns its value."""
-    with pytest.raises(TimeoutError, match="0.3 s"):
-        _run_bounded(_sleep, (60.0,), 0.3, "sleep")
-    assert _run_bounded(_sleep, (0.0,), 30.0, "sleep") == 0
+def test_synthesis_time_is_bounded(G):
+    """hinfsyn_bounded with a bound far below one SB10AD call raises TimeoutError naming the bound, and
+    returns about that soon (the child is not waited for); with the default bound the same synthesis
+    finishes, and its gamma_opt is python-control's."""
+    P = generalized_plant(G, weight_set_1(reading="reciprocal"))
+    tic = time.perf_counter()
+    with pytest.raises(TimeoutError, match="SB10AD gamma iteration did not finish within 0.0 s"):
+        hinfsyn_bounded(P, 2, 1, HinfSettings(timeout_s=1e-4))
+    assert time.perf_counter() - tic < 5.0
+    _, _, gam, _ = control.hinfsyn(P, 2, 1)
+    assert hinfsyn_bounded(P, 2, 1).gamma_opt == pytest.approx(gam, rel=3 * HINF_SETTINGS.gamma_rtol)
 
 
 def test_infeasible_gamma_range_reports():

@@ -99,11 +99,20 @@ def test_lower_bound_is_a_boundary_point_below_upper_bound():
 
 
 def test_mu_rejects_unstable_nominal_loop():
+    """Open loop (the plant's unstable rigid pole) and the PI2 design with its feedback sign reversed are
+    unstable nominal loops (python-control's feedback says so): both the upper bound and the lower-bound
+    search refuse them, at an admissible smax; the stabilizing design is accepted."""
     zero = control.ss([], [], [], [[0.0, 0.0]])
-    with pytest.raises(ValueError):
-        mu.mu_analysis(P, zero, n_freq=5)
-    with pytest.raises(ValueError):
-        mu.worst_case(P, D.controller, smax=5.0)
+    flipped = D.controller * control.ss([], [], [], [[1.0, 0.0], [0.0, -1.0]])      # u = K_r r - K_y y
+    G = fp.pitch_plant(P)
+    for K in (zero, flipped):
+        poles = control.feedback(G, K[0, 1], sign=+1).poles()          # u = K_y y, positive feedback
+        assert np.max(poles.real) > 0
+        with pytest.raises(ValueError, match="nominal closed loop is unstable"):
+            mu.mu_analysis(P, K, n_freq=5)
+        with pytest.raises(ValueError, match="nominal closed loop is unstable"):
+            mu.worst_case(P, K, smax=1.0)
+    assert mu.worst_case(P, D.controller, smax=1.0).mu_lower > 0
 
 
 def test_mu_analysis_bounds_consistent():

@@ -82,12 +82,31 @@ def test_plant_coefficients_follow_dynamic_pressure_and_thrust(plant):
                                np.broadcast_to(plant.K[0] / plant.thrust[0], plant.K.shape), rtol=1e-12)
 
 
-def test_plant_system_equals_pitch_plant_of_its_params(plant):
-    for t in (20.0, 60.0):
-        a = plant.system(t)
-        b = pitch_plant(plant.params(t))
-        np.testing.assert_allclose(abcd(a)[0], abcd(b)[0], rtol=1e-14)
-        np.testing.assert_allclose(abcd(a)[1], abcd(b)[1], rtol=1e-14)
+def _eq_4_8(s, mu_alpha, mu_c, K, omega, zeta, actuator):
+    """theta_m / delta_c of eq. 4.1-4.6 in closed form: actuator x (rigid body + three bending modes)."""
+    wa, za = actuator
+    act = wa ** 2 / (s ** 2 + 2 * za * wa * s + wa ** 2)
+    bend = sum(k / (s ** 2 + 2 * z * w * s + w ** 2) for k, w, z in zip(K, omega, zeta))
+    return act * (mu_c / (s ** 2 - mu_alpha) + bend)
+
+
+def test_plant_system_is_eq_4_8_of_the_flight_samples(plant):
+    """The plant at a sample and between two samples against the closed-form transfer function of
+    eq. 4.1-4.6 built from the flight's sampled coefficients (linear in time between samples), with
+    ``mu_c = T l_c / I_yy`` from the sampled thrust, lever arm and inertia; poles +-sqrt(mu_alpha)."""
+    s = 1j * np.logspace(-1, 3, 200)
+    for k in (int(np.searchsorted(plant.t, 20.0)), int(np.argmax(plant.mu_alpha)),
+              int(np.searchsorted(plant.t, 90.0))):
+        for w in (0.0, 0.3):                                  # at sample k, and 30 % of the way to sample k + 1
+            t = (1 - w) * plant.t[k] + w * plant.t[k + 1]
+            mu_a, mu_c, K = ((1 - w) * a[k] + w * a[k + 1]
+                             for a in (plant.mu_alpha, plant.thrust * plant.l_c / plant.i_yy, plant.K))
+            ref = _eq_4_8(s, mu_a, mu_c, K, plant.omega, plant.zeta, plant.actuator)
+            G = plant.system(t)
+            got = np.array([G(x) for x in s]).ravel()
+            np.testing.assert_allclose(got, ref, rtol=1e-9, err_msg=f"t = {t:.2f} s")
+            p = np.sort(np.linalg.eigvals(abcd(G)[0]).real)
+            assert p[-1] == pytest.approx(np.sqrt(mu_a), rel=1e-9)
 
 
 # ---------------------------------------------------------------- vertices and the polytopic controller
@@ -101,9 +120,19 @@ def test_interpolation_reproduces_the_vertex_controllers_at_vertex_times(schedul
     np.testing.assert_array_equal(schedule.weights([0.0, 125.0]), [[1, 0, 0], [0, 0, 1]])   # clamped
 
 
-def test_midpoint_matrices_are_the_average(schedule, vertices):
-    A = schedule.matrices(37.5)[0][0]
-    np.testing.assert_allclose(A, 0.5 * (abcd(vertices[0].controller)[0] + abcd(vertices[1].controller)[0]))
+def test_scheduled_matrices_are_the_hat_function_interpolation(schedule, vertices):
+    """Eq. 4.38 at 271 times from before the first vertex to after the last: each vertex's weight is its
+    hat function (``np.interp`` of its indicator over the vertex times, clamped outside), and every matrix
+    of the schedule is that convex combination of the vertex controllers' matrices."""
+    times = np.array([v.t for v in vertices])
+    ts = np.linspace(times[0] - 5.0, times[-1] + 70.0, 271)
+    hats = np.stack([np.interp(ts, times, np.eye(len(times))[i]) for i in range(len(times))], axis=1)
+    for got, mats in zip(schedule.matrices(ts), zip(*(abcd(v.controller) for v in vertices))):
+        ref = np.einsum("tq,qij->tij", hats, np.stack(mats))
+        np.testing.assert_allclose(got, ref, rtol=1e-12, atol=1e-12 * np.abs(ref).max())
+    K = schedule.at(40.0)                                          # two thirds of the way from 30 s to 45 s
+    for M, R0, R1 in zip(abcd(K), abcd(vertices[0].controller), abcd(vertices[1].controller)):
+        np.testing.assert_allclose(M, R0 / 3 + 2 * R1 / 3, rtol=1e-12, atol=1e-12 * np.abs(R1).max())
 
 
 def test_raw_realizations_share_coordinates_balanced_ones_need_not(plant, vertices):
@@ -307,3 +336,48 @@ def test_gimbal_signs_round_trip():
     up, uy = ls.channel_commands(dy, dz)
     np.testing.assert_allclose(up, [0.1, -0.2])
     np.testing.assert_allclose(uy, [0.3, 0.3])
+
+
+def test_ltv_simulation_is_the_generic_rk4_step_on_the_time_varying_loop(plant, schedule):
+    """The specialised LTV stepper (matrices precomputed per block at step and half-step times) against
+    :func:`lvlib.trajectory.rk4_step` on the same closed loop written out from its definition: plant eq. 4.8
+    and the scheduled controller eq. 4.38 evaluated at every stage time, ``y = theta_m``,
+    ``u = C_k x_k + D_r r + D_y y``.  Both are classical RK4 with the same stages: they agree to rounding
+    (1e-15 of the amplitude measured; the third stage taken from the first instead of the second shows at
+    4e-7 of it)."""
+    from lvlib.trajectory import rk4_step
+
+    dt, t0, t1 = 1e-3, 40.0, 42.0
+    r = lambda tt: np.deg2rad(1.0) * np.sin(2.0 * (np.asarray(tt) - t0))  # noqa: E731
+    sim = ls.simulate_ltv(plant, schedule, r, t_start=t0, t_end=t1, dt=dt)
+
+    def f(t, x):
+        Ap, Bp, Cp, _ = (M[0] if M.ndim == 3 else M for M in plant.matrices(t))
+        Ak, Bk, Ck, Dk = (M[0] for M in schedule.matrices(t))
+        xp, xk = x[:10], x[10:]
+        y = Cp @ xp
+        w = np.concatenate([[r(t)], y])
+        u = Ck @ xk + Dk @ w
+        return np.concatenate([Ap @ xp + Bp @ u, Ak @ xk + Bk @ w])
+
+    x = np.zeros(10 + schedule.n_states)
+    ys = []
+    for k in range(sim.t.size):
+        ys.append(float((plant.matrices(sim.t[k])[2] @ x[:10])[0]))
+        if k + 1 < sim.t.size:
+            x = rk4_step(f, sim.t[k], x, dt)
+    assert np.max(np.abs(sim.y)) > 0.2 * np.deg2rad(1.0)
+    np.testing.assert_allclose(sim.y, ys, rtol=0, atol=1e-12 * np.deg2rad(1.0))
+
+
+def test_tustin_equals_python_controls_c2d(vertices):
+    """The two bilinear discretizations the book uses (``lvlib.scheduling.tustin`` for the controllers,
+    python-control's ``c2d(..., 'tustin')`` for the reference model of the flight's analysis) are one map:
+    the same frequency response at every frequency below Nyquist."""
+    K = vertices[1].controller
+    dt = 1 / 200
+    mine = control.ss(*ls.tustin(*abcd(K), dt), dt)
+    theirs = control.c2d(K, dt, "tustin")
+    w = np.logspace(-2, np.log10(0.9 * np.pi / dt), 200)
+    np.testing.assert_allclose(mine.frequency_response(w).frdata, theirs.frequency_response(w).frdata,
+                               rtol=1e-8, atol=1e-12)

@@ -10,7 +10,7 @@ import pytest
 
 from lvlib.experiments import scorecard as sc
 from lvlib.experiments.dissertation import TABLE_3_3, TABLE_3_4, TABLE_3_5, TABLE_4_2
-from lvlib.experiments.provenance import ROOT
+from lvlib.experiments.provenance import ROOT, encode_nonfinite, read_json
 
 NODES = ("5", "10", "15", "20")
 DISS42 = {(m, c): (a, b, p) for m, c, a, b, p in TABLE_4_2}
@@ -239,9 +239,9 @@ def test_the_scorecard_reads_the_files_on_disk(tmp_path, control):
     d0 = sc.load_data(tmp_path, control=control)
     assert verdicts(d0)["H-inf robust"] == "reproduced"
     f = tmp_path / "data" / "hinf_robustness.json"
-    raw = json.loads(f.read_text())
+    raw = read_json(f)
     raw["designs"]["H-inf set 2"]["mu_peak_upper"] = 1.2
-    f.write_text(json.dumps(raw))
+    f.write_text(json.dumps(encode_nonfinite(raw), allow_nan=False))
     assert verdicts(sc.load_data(tmp_path, control=control))["H-inf robust"] == "not reproduced"
 
 

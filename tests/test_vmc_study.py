@@ -1,12 +1,12 @@
 """The book's Chapter 3 study (lvlib.experiments.vmc_study) and the data files its scripts wrote."""
 import importlib.util
-import json
 import math
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from lvlib.experiments.provenance import read_json
 from lvlib.experiments.vmc_study import (
     CONFIGURATIONS,
     TABLE_3_3_CASES,
@@ -33,7 +33,7 @@ def _data(name):
     p = ROOT / "data" / name
     # a missing data file is a failure, not a skip: the chapters read it (regenerate with make data)
     assert p.exists(), f"data/{name} is missing: run its script (scripts/make_data.py lists them)"
-    return json.loads(p.read_text())
+    return read_json(p)
 
 
 def test_configurations_behave_as_their_names_say():
@@ -144,3 +144,22 @@ def test_perturbation_data_recomputable():
     assert again["seed"] == row["seed"] and again["success"] == row["success"]
     if row["success"]:
         assert again["cost_nodal"] == pytest.approx(row["cost_nodal"], rel=0.02)
+
+
+def test_second_pipeline_ensemble_is_judged_against_the_benchmark_it_names():
+    """data/pipeline_jitter.json re-runs the benchmark's pipeline rows on other perturbed starts: its 'first'
+    columns must be the benchmark file's rows as they stand (a re-run of bench_methods without this script
+    shows here), its yardsticks the benchmark's, and its counts a consistent reading of its members."""
+    pj, tim = _data("pipeline_jitter.json"), _data("methods_timing.json")
+    assert pj["provenance"]["seeds"]["LVLIB_JITTER"] is not None
+    for c, case in pj["cases"].items():
+        rows = {r["row"]: r for r in tim["pipeline"][c]["rows"]}
+        assert case["yardstick_without_svmc"] == tim["pipeline"][c]["yardstick_without_svmc"]
+        assert case["target_met"]["first"] == tim["pipeline"][c]["target_met"]
+        for name, r in case["rows"].items():
+            for k in ("reached", "members", "time_to_same_answer"):
+                assert r["first"][k] == rows[name][k], (c, name, k)
+            sec = r["second"]
+            assert 0 <= sec["reached"] <= sec["converged"] <= sec["members"]
+            # 'to 2 %' is the median over the members: finite exactly when more than half reach the yardstick
+            assert math.isfinite(sec["time_to_same_answer"]) == (sec["reached"] > sec["members"] / 2), (c, name)

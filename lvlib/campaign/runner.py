@@ -16,19 +16,28 @@ How a campaign runs (:func:`run_campaign`)
    to another worker, and since a batch's result depends on its rows only, the recomputed batch is
    the same.
 4. Each batch's result is written to ``out_dir`` (a Parquet file, ``batch_<b>.parquet``, written
-   under a temporary name and renamed) as it arrives, then recorded in ``out_dir/manifest.json``.
-   A campaign started again with the same arguments reads the manifest and runs only the batches
-   not recorded there: an interrupted campaign resumes where it stopped and no flight is flown
-   twice.
+   under a hidden temporary name and renamed) as it arrives, then recorded in ``out_dir/_manifest.json``
+   (written the same way) with its rows, its schema and a SHA-256 of the file.  A campaign started
+   again with the same arguments reads the manifest, checks every recorded batch against it and runs
+   the batches not recorded there or damaged since (a damaged file is moved aside as
+   ``.damaged-<name>``): an interrupted campaign resumes where it stopped and no flight is flown twice.
+
+The store survives damage: a manifest that cannot be read, or that does not describe a campaign, is an
+error naming the file and what to do; a missing, truncated or altered batch file is recomputed; an
+``out_dir`` that is a file, or a scheduler that does not answer within ``connect_timeout``, is refused
+before anything is written.  Names that start with ``_`` or ``.`` are ignored by readers that discover
+files (``pyarrow.dataset.dataset(out_dir)`` reads the batches alone).
 """
 from __future__ import annotations
 
+import hashlib
 import json
 import logging
 import math
 import os
 import time
 import uuid
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -42,15 +51,21 @@ from lvlib.flight.result import FAILURES, MONITORS, verdict
 from lvlib.flight.simulator import FlightSimulator
 from lvlib.util.threads import single_thread_blas
 
-__all__ = ["DEFAULT_BATCH_SIZE", "CampaignResult", "run_campaign", "load_campaign", "batch_bounds"]
+__all__ = ["DEFAULT_BATCH_SIZE", "DEFAULT_CONNECT_TIMEOUT", "CampaignResult", "run_campaign", "load_campaign",
+           "batch_bounds"]
 
 #: Flights per task unless told otherwise, chosen from the measured costs (``data/campaign_bench.json``):
 #: a task costs some tens of milliseconds beyond its flights and a 6-DOF flight about a second of
 #: compute, so 10 flights keep the scheduling overhead near 1 % of compute, while a campaign of a few
 #: hundred flights still has tens of tasks to balance and the idle tail at the end stays one short task.
 DEFAULT_BATCH_SIZE: int = 10
-_MANIFEST = "manifest.json"
+_MANIFEST = "_manifest.json"
+#: the manifest's name before the store was made readable by file-discovering readers (still read)
+_LEGACY_MANIFEST = "manifest.json"
 _PARAM_PREFIX = "param."
+_DAMAGED_PREFIX = ".damaged-"
+#: seconds to wait for a scheduler given by address before refusing it
+DEFAULT_CONNECT_TIMEOUT: float = 10.0
 
 
 def _check_int(v: object, name: str, lo: int) -> int:
@@ -369,16 +384,30 @@ def _run_batch(fn, P: np.ndarray, start: int) -> dict:
     return {"start": start, "columns": out, "compute_time": dt, "pid": os.getpid()}
 
 
-def _write_batch(path: Path, index: np.ndarray, P: np.ndarray, cols: dict) -> None:
+def _schema() -> list[str]:
+    return ["index"] + [_PARAM_PREFIX + n for n in PARAM_NAMES] + list(COLUMNS)
+
+
+def _file_sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def _write_batch(path: Path, index: np.ndarray, P: np.ndarray, cols: dict) -> dict:
+    """Write one batch atomically (hidden temporary file, then ``os.replace``); its manifest record."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
     data = {"index": pa.array(index, type=pa.int64())}
     data.update({_PARAM_PREFIX + n: pa.array(P[:, j]) for j, n in enumerate(PARAM_NAMES)})
     data.update({c: pa.array(cols[c]) for c in COLUMNS})
-    tmp = path.with_name(path.name + f".tmp{uuid.uuid4().hex[:8]}")
+    tmp = path.with_name(f".{path.name}.tmp{uuid.uuid4().hex[:8]}")
     pq.write_table(pa.table(data), tmp)
     os.replace(tmp, path)
+    return {"file": path.name, "rows": int(index.size), "schema": _schema(), "sha256": _file_sha256(path)}
 
 
 def _read_batch(path: Path) -> tuple[np.ndarray, np.ndarray, dict]:
@@ -391,9 +420,86 @@ def _read_batch(path: Path) -> tuple[np.ndarray, np.ndarray, dict]:
 
 
 def _write_manifest(out: Path, manifest: dict) -> None:
-    tmp = out / f"{_MANIFEST}.tmp{uuid.uuid4().hex[:8]}"
+    tmp = out / f".{_MANIFEST}.tmp{uuid.uuid4().hex[:8]}"
     tmp.write_text(json.dumps(manifest, indent=1))
     os.replace(tmp, out / _MANIFEST)
+    legacy = out / _LEGACY_MANIFEST
+    if legacy.is_file():             # a store written before the rename: the new manifest replaces it
+        legacy.unlink()
+
+
+def _manifest_path(out: Path) -> Path | None:
+    for name in (_MANIFEST, _LEGACY_MANIFEST):
+        if (out / name).is_file():
+            return out / name
+    return None
+
+
+def _unreadable(path: Path, what: str) -> ValueError:
+    return ValueError(f"{path}: {what}, so the campaign in {path.parent} cannot be resumed from it; delete this "
+                      f"file to recompute every batch (or give another out_dir), then run again")
+
+
+def _read_manifest(path: Path) -> dict:
+    """The manifest, checked: an identity, batches of that campaign, records of the known form."""
+    try:
+        m = json.loads(path.read_text())
+    except UnicodeDecodeError as e:
+        raise _unreadable(path, f"not a text file ({e.reason})") from None
+    except json.JSONDecodeError as e:
+        raise _unreadable(path, f"not valid JSON ({e.msg} at line {e.lineno}, column {e.colno})") from None
+    if not isinstance(m, dict):
+        raise _unreadable(path, f"expected a JSON object, found a {type(m).__name__}")
+    ident = m.get("identity")
+    need = ("n_flights", "seed", "batch_size", "spec", "description")
+    if not isinstance(ident, dict) or any(k not in ident for k in need):
+        raise _unreadable(path, f"no campaign identity (an 'identity' object with {', '.join(need)})")
+    try:
+        n_batches = len(batch_bounds(ident["n_flights"], ident["batch_size"]))
+    except (TypeError, ValueError) as e:
+        raise _unreadable(path, f"its identity is not a campaign's ({e})") from None
+    done, timing = m.get("done", {}), m.get("timing", {})
+    if not isinstance(done, dict) or not isinstance(timing, dict):
+        raise _unreadable(path, "'done' and 'timing' must be objects keyed by batch number")
+    records = {}
+    for key, rec in done.items():
+        if not (isinstance(key, str) and key.isdigit() and int(key) < n_batches):
+            raise _unreadable(path, f"it lists batch {key!r} of a campaign of {n_batches} batches")
+        if isinstance(rec, str):                       # the record of earlier stores: the file name alone
+            rec = {"file": rec}
+        if not (isinstance(rec, dict) and isinstance(rec.get("file"), str) and "/" not in rec["file"]):
+            raise _unreadable(path, f"batch {key}'s record is not a file record")
+        records[key] = rec
+    m["done"], m["timing"] = records, timing
+    return m
+
+
+def _damage(out: Path, key: str, rec: dict, bounds: list) -> str | None:
+    """Why a recorded batch cannot be used (None: it is what the manifest says)."""
+    path = out / rec["file"]
+    if not path.is_file():
+        return "missing"
+    if "sha256" in rec:
+        if _file_sha256(path) != rec["sha256"]:
+            return "its content differs from the SHA-256 the manifest recorded"
+        return None
+    try:                                               # a record without hash: read the file and check it
+        index, _, _ = _read_batch(path)
+    except Exception as e:   # noqa: BLE001 - any failure to read means the same: recompute
+        return f"unreadable ({type(e).__name__})"
+    s, e = bounds[int(key)]
+    if not np.array_equal(index, np.arange(s, e)):
+        return f"it holds flights {index[:3].tolist()}..., not {s}..{e - 1}"
+    return None
+
+
+def _quarantine(out: Path, name: str) -> Path | None:
+    path = out / name
+    if not path.exists():
+        return None
+    target = out / f"{_DAMAGED_PREFIX}{name}.{uuid.uuid4().hex[:8]}"
+    os.replace(path, target)
+    return target
 
 
 def _identity(spec: DispersionSpec, n: int, seed: int, batch_size: int, description: str) -> dict:
@@ -405,7 +511,7 @@ def _assemble(out: Path, manifest: dict, bounds: list, spec: DispersionSpec, see
               description: str, **timing) -> CampaignResult:
     idx, Ps, cols = [], [], {c: [] for c in COLUMNS}
     for b in sorted(int(k) for k in manifest["done"]):
-        i, P, c = _read_batch(out / manifest["done"][str(b)])
+        i, P, c = _read_batch(out / manifest["done"][str(b)]["file"])
         s, e = bounds[b]
         if not np.array_equal(i, np.arange(s, e)):
             raise RuntimeError(f"{out}: batch {b} holds flights {i[:3]}..., expected {s}..{e - 1}")
@@ -433,7 +539,7 @@ def load_campaign(out_dir: str | os.PathLike, spec: DispersionSpec) -> CampaignR
     Parameters
     ----------
     out_dir : str or path-like
-        The campaign's directory (its ``manifest.json``).
+        The campaign's directory (its ``_manifest.json``).
     spec : DispersionSpec
         The distributions it was run with (checked against the manifest's hash).
 
@@ -447,18 +553,28 @@ def load_campaign(out_dir: str | os.PathLike, spec: DispersionSpec) -> CampaignR
     TypeError
         If ``spec`` is not a DispersionSpec.
     ValueError
-        No manifest, or a manifest of another specification.
+        No manifest, a manifest that cannot be read or of another specification, or a recorded batch
+        file that is missing or damaged (the message names the file; ``run_campaign`` with the
+        campaign's arguments recomputes it).
     """
     if not isinstance(spec, DispersionSpec):
         raise TypeError(f"spec must be a DispersionSpec, got {type(spec).__name__}")
+    if not isinstance(out_dir, (str, os.PathLike)):
+        raise TypeError(f"out_dir must be a path, got {type(out_dir).__name__}")
     out = Path(out_dir)
-    if not (out / _MANIFEST).is_file():
+    mpath = _manifest_path(out) if out.is_dir() else None
+    if mpath is None:
         raise ValueError(f"out_dir: no campaign manifest in {out}")
-    m = json.loads((out / _MANIFEST).read_text())
+    m = _read_manifest(mpath)
     if m["identity"]["spec"] != spec.digest():
         raise ValueError(f"spec: {out} was run with another specification")
     ident = m["identity"]
     bounds = batch_bounds(ident["n_flights"], ident["batch_size"])
+    for key, rec in m["done"].items():
+        why = _damage(out, key, rec, bounds)
+        if why is not None:
+            raise ValueError(f"{out / rec['file']}: batch {key} is {why}; run run_campaign with the campaign's "
+                             f"arguments to recompute it")
     return _assemble(out, m, bounds, spec, ident["seed"], ident["n_flights"], ident["batch_size"],
                      ident["description"], n_computed=0, n_workers=0, wall_time=0.0, start_time=0.0, run_time=0.0,
                      compute_time=0.0)
@@ -466,8 +582,8 @@ def load_campaign(out_dir: str | os.PathLike, spec: DispersionSpec) -> CampaignR
 
 def run_campaign(fly_batch: object, n_flights: int, spec: DispersionSpec, *, seed: int,
                  batch_size: int = DEFAULT_BATCH_SIZE, address: str | None = None, n_workers: int = 2,
-                 out_dir: str | os.PathLike, progress: bool = True, max_batches: int | None = None
-                 ) -> CampaignResult:
+                 out_dir: str | os.PathLike, progress: bool = True, max_batches: int | None = None,
+                 connect_timeout: float = DEFAULT_CONNECT_TIMEOUT) -> CampaignResult:
     """Fly a dispersion campaign on dask.distributed, writing each batch as it arrives (resumable).
 
     Parameters
@@ -496,6 +612,9 @@ def run_campaign(fly_batch: object, n_flights: int, spec: DispersionSpec, *, see
     max_batches : int, optional
         Compute at most this many of the missing batches now (a campaign in slices); the result is
         then incomplete until a later call finishes it.
+    connect_timeout : float
+        Seconds to wait for the scheduler at ``address`` (> 0); a scheduler that does not answer is
+        refused before anything is written to ``out_dir``.
 
     Returns
     -------
@@ -509,7 +628,10 @@ def run_campaign(fly_batch: object, n_flights: int, spec: DispersionSpec, *, see
         type.
     ValueError
         ``n_flights`` or ``batch_size`` below 1, a negative seed, a drawn parameter row outside the
-        model's range, an ``out_dir`` holding another campaign.  All before any task is sent.
+        model's range, an ``out_dir`` holding another campaign, that is a file, or whose manifest cannot
+        be read (the message names the file and what to do).  All before any task is sent.
+    OSError
+        No scheduler answers at ``address`` within ``connect_timeout`` (nothing written).
     """
     import cloudpickle
 
@@ -532,6 +654,12 @@ def run_campaign(fly_batch: object, n_flights: int, spec: DispersionSpec, *, see
         raise TypeError(f"address must be a scheduler address string or None, got {type(address).__name__}")
     if not isinstance(out_dir, (str, os.PathLike)):
         raise TypeError(f"out_dir must be a path, got {type(out_dir).__name__}")
+    if isinstance(connect_timeout, bool) or not isinstance(connect_timeout, (int, float)) \
+            or not (math.isfinite(connect_timeout) and connect_timeout > 0):
+        raise ValueError(f"connect_timeout must be a positive number of seconds, got {connect_timeout!r}")
+    out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"out_dir: {out} exists and is not a directory; give a directory (it is created)")
     try:
         blob = cloudpickle.dumps(fly_batch)
     except Exception as e:   # noqa: BLE001 - any pickling error means the same to the caller
@@ -541,21 +669,22 @@ def run_campaign(fly_batch: object, n_flights: int, spec: DispersionSpec, *, see
     P = sample(spec, np.arange(n), seed)                  # every row checked before any task
     bounds = batch_bounds(n, batch_size)
 
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     ident = _identity(spec, n, seed, batch_size, description)
-    mpath = out / _MANIFEST
-    if mpath.is_file():
-        manifest = json.loads(mpath.read_text())
-        old = manifest.get("identity", {})
+    mpath = _manifest_path(out) if out.is_dir() else None
+    damaged = {}
+    if mpath is not None:                                  # resume: checked, nothing written yet
+        manifest = _read_manifest(mpath)
+        old = manifest["identity"]
         diff = sorted(k for k in ident if k != "description" and old.get(k) != ident[k])
         if diff:
             raise ValueError(f"out_dir: {out} holds another campaign (differs in {diff}); use another directory")
-        done = {b: f for b, f in manifest.get("done", {}).items() if (out / f).is_file()}
-        manifest["done"] = done
+        for key, rec in list(manifest["done"].items()):
+            why = _damage(out, key, rec, bounds)
+            if why is not None:
+                damaged[key] = (rec["file"], why)
+                del manifest["done"][key]
     else:
         manifest = {"identity": ident, "done": {}, "timing": {}}
-        _write_manifest(out, manifest)
     pending = [b for b in range(len(bounds)) if str(b) not in manifest["done"]]
     if max_batches is not None:
         pending = pending[:max_batches]
@@ -563,18 +692,33 @@ def run_campaign(fly_batch: object, n_flights: int, spec: DispersionSpec, *, see
     tic = time.perf_counter()
     start_time = run_time = compute_time = 0.0
     workers = 0
-    if pending:
-        from distributed import Client, LocalCluster, as_completed
-        from tqdm.auto import tqdm
+    client = cluster = None
+    if pending:                                            # connect before anything is written
+        from distributed import Client, LocalCluster
 
-        cluster = None
         if address is None:
             cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
                                    dashboard_address=":0", silence_logs=logging.ERROR)
             client = Client(cluster)
         else:
-            client = Client(address)
-        try:
+            try:
+                client = Client(address, timeout=connect_timeout)
+            except (OSError, TimeoutError, ValueError) as e:
+                raise OSError(f"address: no scheduler answers at {address!r} within {connect_timeout:g} s "
+                              f"({type(e).__name__}: {e}); start one (`dask scheduler`) or leave address out for "
+                              f"a LocalCluster; nothing was written to {out}") from None
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        for key, (name, why) in sorted(damaged.items(), key=lambda kv: int(kv[0])):
+            moved = _quarantine(out, name)
+            warnings.warn(f"{out / name}: batch {key} is {why}; it is flown again"
+                          + (f" (the damaged file is kept as {moved.name})" if moved else ""), RuntimeWarning,
+                          stacklevel=2)
+        _write_manifest(out, manifest)
+        if pending:
+            from distributed import as_completed
+            from tqdm.auto import tqdm
+
             workers = len(client.scheduler_info(n_workers=-1)["workers"]) if address else n_workers
             start_time = time.perf_counter() - tic
             t_run = time.perf_counter()
@@ -589,19 +733,19 @@ def run_campaign(fly_batch: object, n_flights: int, spec: DispersionSpec, *, see
                 for fut, res in as_completed(futures, with_results=True):
                     b = where[fut.key]
                     s, e = bounds[b]
-                    name = f"batch_{b:06d}.parquet"
-                    _write_batch(out / name, np.arange(s, e), P[s:e], res["columns"])
-                    manifest["done"][str(b)] = name
+                    rec = _write_batch(out / f"batch_{b:06d}.parquet", np.arange(s, e), P[s:e], res["columns"])
+                    manifest["done"][str(b)] = rec
                     manifest["timing"][str(b)] = {"compute_time": res["compute_time"], "pid": res["pid"]}
                     _write_manifest(out, manifest)
                     compute_time += res["compute_time"]
                     bar.update(1)
                     fut.release()
             run_time = time.perf_counter() - t_run
-        finally:
+    finally:
+        if client is not None:
             client.close()
-            if cluster is not None:
-                cluster.close()
+        if cluster is not None:
+            cluster.close()
     return _assemble(out, manifest, bounds, spec, seed, n, batch_size, description, n_computed=len(pending),
                      n_workers=workers, wall_time=time.perf_counter() - tic, start_time=start_time,
                      run_time=run_time, compute_time=compute_time)

@@ -43,6 +43,7 @@ import slycot
 from lvlib.control.checks import check_frequencies, check_int, check_lti
 from lvlib.control.lti import abcd, append_output_weights, siso_freqresp, split_2dof
 from lvlib.control.weights import WeightSet, check_weight
+from lvlib.util.jitter import perturb
 from lvlib.util.threads import single_thread_blas
 
 __all__ = [
@@ -488,7 +489,9 @@ def hinfsyn_bounded(P: control.StateSpace, nmeas: int, ncon: int,
     """
     with single_thread_blas():
         check_hinf_assumptions(P, nmeas, ncon, settings)
-        gamma_opt, calls, out = _run_bounded(_gamma_iteration, (abcd(P), ncon, nmeas, settings),
+        # perturb: the identity unless a harness asks for perturbed data (structural zeros kept)
+        P_abcd = tuple(perturb(M, "sb10ad", zeros=False) for M in abcd(P))
+        gamma_opt, calls, out = _run_bounded(_gamma_iteration, (P_abcd, ncon, nmeas, settings),
                                              settings.timeout_s, "SB10AD gamma iteration")
         Ak, Bk, Ck, Dk = out[1:5]
         K = control.ss(Ak, Bk, Ck, Dk)

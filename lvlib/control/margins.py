@@ -360,7 +360,13 @@ def cross_check(L: control.LTI, m: LoopMargins | None = None) -> CrossCheck:
     if m is not None and not isinstance(m, LoopMargins):
         raise TypeError(f"m must be a LoopMargins (from loop_margins) or None, got {type(m).__name__}")
     m = loop_margins(L) if m is None else m
-    gm_all, pm_all, *_ = control.stability_margins(L, returnall=True)
+    # python-control finds the crossings as polynomial roots and evaluates the polynomials there: at the
+    # spurious far-off roots of these 17-20th order loops Horner's scheme overflows, on some BLAS kernels
+    # only (the roots come from an eigenvalue problem); those roots are no crossings and do not reach the
+    # answer, so the warning is not shown
+    with np.errstate(over="ignore", invalid="ignore"):
+        gm_all, pm_all, *_ = control.stability_margins(L, returnall=True)
+        gm0, pm0, *_ = control.stability_margins(L)
     gm_all = np.atleast_1d(np.asarray(gm_all, dtype=float))
     pm_all = np.atleast_1d(np.asarray(pm_all, dtype=float))
     gmis = 0.0
@@ -372,7 +378,6 @@ def cross_check(L: control.LTI, m: LoopMargins | None = None) -> CrossCheck:
     for p in m.crossover_pm_deg:
         if pm_all.size:
             pmis = max(pmis, float(np.min(np.abs(np.abs(_wrap_deg(pm_all)) - abs(p)))))
-    gm0, pm0, *_ = control.stability_margins(L)
     return CrossCheck(max_gain_mismatch_db=gmis, max_pm_mismatch_deg=pmis,
                       control_default_gm_db=float(20 * np.log10(gm0)) if gm0 > 0 else np.nan,
                       control_default_pm_deg=float(pm0))

@@ -24,6 +24,7 @@ from lvlib.control.margins import loop_gain, loop_margins
 from lvlib.control.plant import PlantParams, pitch_plant
 from lvlib.control.twoloop import design_two_loop
 from lvlib.experiments.dissertation import TABLE_4_2
+from lvlib.util.jitter import perturb
 
 __all__ = ["TWO_LOOP_TARGET", "Calibration", "calibrate", "calibrate_outer_weights"]
 
@@ -127,7 +128,7 @@ def calibrate(kind: str, target_grm_db: float, target_pm_deg: float,
             return 1e6
         return (m.grm_db - target_grm_db) ** 2 + ((m.pm_deg - target_pm_deg) / 4.0) ** 2
 
-    res = minimize(cost, np.asarray(x0, float), method="Nelder-Mead",
+    res = minimize(cost, perturb(np.asarray(x0, float), "calibration"), method="Nelder-Mead",
                    options={"xatol": 1e-4, "fatol": 1e-8, "maxiter": 400})
     w, d = build(res.x)
     m = loop_margins(loop_gain(G, d.controller))
@@ -193,7 +194,7 @@ def calibrate_outer_weights(G: control.LTI, K_lqg: control.LTI,
             return 1e3
         return (m.grm_db - target[0]) ** 2 + ((m.pm_deg - target[1]) / 4.0) ** 2
 
-    r = minimize(cost, np.log([start.omega_b, start.omega_u]), method="Nelder-Mead",
+    r = minimize(cost, perturb(np.log([start.omega_b, start.omega_u]), "calibration"), method="Nelder-Mead",
                  options={"maxfev": maxfev, "xatol": 1e-4, "fatol": 1e-7})
     w = replace(start, omega_b=float(np.exp(r.x[0])), omega_u=float(np.exp(r.x[1])))
     return w, float(r.fun)

@@ -15,7 +15,7 @@
 * :func:`history` -- a flight's histories decimated to plain lists, for the data files.
 * This book's analysis of why the flights miss the attitude bound: :func:`reference_model` (the
   reference model ``M(s)`` of the H-infinity design the controllers were synthesized with, against
-  which :func:`lvlib.flight.reference_tracking` splits the error) and :func:`ramped_simulator` (the
+  which :func:`lvlib.experiments.tracking.reference_tracking` splits the error) and :func:`ramped_simulator` (the
   **ramped hand-over** variant: at ``t_0`` the command ramps to the guidance at
   :data:`HANDOVER_RATE`, the command-rate bound of Chapter 3, instead of stepping; a variant of this
   book, not the dissertation's setup).

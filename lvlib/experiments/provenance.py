@@ -18,6 +18,7 @@ from __future__ import annotations
 import ast
 import hashlib
 import json
+import math
 import os
 import platform
 import subprocess
@@ -29,25 +30,41 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-__all__ = ["ROOT", "import_closure", "code_hash", "source_hash", "closure_hashes", "provenance", "stale_modules",
-           "write_json", "read_json"]
+__all__ = ["ROOT", "NONFINITE", "encode_nonfinite", "decode_nonfinite", "arithmetic", "import_closure", "code_hash",
+           "source_hash", "closure_hashes", "provenance",
+           "stale_modules", "write_json", "read_json"]
 
-#: the repository root (the folder that holds ``lvlib/``, ``scripts/`` and ``data/``)
-ROOT = Path(__file__).resolve().parents[2]
+#: the folder that holds the ``lvlib`` package's sources
+_PACKAGE_PARENT = Path(__file__).resolve().parents[2]
+#: environment variable naming the book's repository when lvlib is installed outside it
+ROOT_ENV = "LVLIB_ROOT"
+
+
+def _repository_root() -> Path:
+    """The repository: the package's own checkout, else ``$LVLIB_ROOT``, else the current directory."""
+    if (_PACKAGE_PARENT / "data").is_dir() and (_PACKAGE_PARENT / "scripts").is_dir():
+        return _PACKAGE_PARENT
+    env = os.environ.get(ROOT_ENV, "").strip()
+    return Path(env).resolve() if env else Path.cwd().resolve()
+
+
+#: the repository root (the folder that holds ``lvlib/``, ``scripts/`` and ``data/``): the checkout lvlib is
+#: imported from; for an lvlib installed elsewhere (``pip install .``), ``$LVLIB_ROOT`` or the current directory
+ROOT = _repository_root()
 _PACKAGES = ("numpy", "scipy", "casadi", "control", "slycot", "cvxpy", "clarabel", "threadpoolctl")
 
 
 def _module_file(name: str) -> Path | None:
     """File of the lvlib module ``name`` (``lvlib.a.b``), or None if there is none."""
     rel = Path(*name.split("."))
-    for cand in (ROOT / rel.with_suffix(".py"), ROOT / rel / "__init__.py"):
+    for cand in (_PACKAGE_PARENT / rel.with_suffix(".py"), _PACKAGE_PARENT / rel / "__init__.py"):
         if cand.is_file():
             return cand
     return None
 
 
 def _module_name(path: Path) -> str:
-    rel = path.resolve().relative_to(ROOT).with_suffix("")
+    rel = path.resolve().relative_to(_PACKAGE_PARENT).with_suffix("")
     parts = list(rel.parts)
     if parts[-1] == "__init__":
         parts = parts[:-1]
@@ -57,7 +74,7 @@ def _module_name(path: Path) -> str:
 def _imported_modules(path: Path) -> set[str]:
     """lvlib modules named by the import statements of ``path`` (resolved to files that exist)."""
     tree = ast.parse(path.read_text(), filename=str(path))
-    here = _module_name(path) if path.resolve().is_relative_to(ROOT / "lvlib") else ""
+    here = _module_name(path) if path.resolve().is_relative_to(_PACKAGE_PARENT / "lvlib") else ""
     out: set[str] = set()
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
@@ -193,6 +210,37 @@ def _cpu_model() -> str:
     return platform.processor() or "unknown"
 
 
+def arithmetic() -> dict[str, Any]:
+    """What decides the last bits of the arithmetic here: BLAS libraries and kernels, NumPy's SIMD dispatch.
+
+    Returns
+    -------
+    dict
+        ``blas``: one entry per BLAS library loaded in the process (:func:`threadpoolctl.threadpool_info`:
+        library, version, kernel ``architecture``, threading layer, threads); ``numpy_dispatch``: NumPy's
+        dispatch levels active on this CPU (``__cpu_dispatch__`` entries on in ``__cpu_features__``);
+        ``numpy_baseline``; ``environment``: the variables that change them (``OPENBLAS_CORETYPE``,
+        ``NPY_DISABLE_CPU_FEATURES``, ``OPENBLAS_NUM_THREADS``) and ``LVLIB_JITTER`` (perturbed starts),
+        None where unset.
+    """
+    import numpy  # noqa: F401  (its BLAS is the one every computation here uses)
+    import threadpoolctl
+    from numpy._core._multiarray_umath import __cpu_baseline__, __cpu_dispatch__, __cpu_features__
+
+    for mod in ("scipy.linalg", "slycot"):     # load their BLAS copies so that they are listed
+        try:
+            __import__(mod)
+        except ImportError:
+            pass
+    blas = [{k: info.get(k) for k in ("internal_api", "prefix", "version", "architecture", "threading_layer",
+                                       "num_threads")}
+            for info in threadpoolctl.threadpool_info() if info.get("user_api") == "blas"]
+    env = {k: os.environ.get(k) for k in ("OPENBLAS_CORETYPE", "NPY_DISABLE_CPU_FEATURES", "OPENBLAS_NUM_THREADS",
+                                          "LVLIB_JITTER")}
+    return {"blas": blas, "numpy_dispatch": [d for d in __cpu_dispatch__ if __cpu_features__.get(d)],
+            "numpy_baseline": list(__cpu_baseline__), "environment": env}
+
+
 #: when this module was first imported: a generating script's start, near enough (``elapsed_s``)
 _T0 = time.time()
 
@@ -214,7 +262,8 @@ def provenance(script: str | os.PathLike, seeds: Mapping[str, Any] | None = None
     -------
     dict
         ``script, argv, commit, lvlib_dirty (list of uncommitted lvlib files), seeds, settings,
-        versions, machine, closure (module -> hash)``; :func:`write_json` adds ``written`` (UTC) and
+        versions, machine (with the BLAS kernels and NumPy dispatch of :func:`arithmetic`), closure
+        (module -> hash)``; :func:`write_json` adds ``written`` (UTC) and
         ``elapsed_s`` (seconds since the generating script imported this module: its run time).
     """
     path = Path(script)
@@ -238,7 +287,7 @@ def provenance(script: str | os.PathLike, seeds: Mapping[str, Any] | None = None
         "versions": versions,
         "machine": {"system": platform.system(), "machine": platform.machine(), "cpu": _cpu_model(),
                     "cores": os.cpu_count(),
-                    "blas_threads": os.environ.get("OPENBLAS_NUM_THREADS", "unset")},
+                    "blas_threads": os.environ.get("OPENBLAS_NUM_THREADS", "unset"), **arithmetic()},
         "closure": closure_hashes(path),
     }
 
@@ -266,7 +315,10 @@ def stale_modules(record: Mapping[str, Any]) -> dict[str, tuple[str | None, str 
 
 
 def write_json(path: str | os.PathLike, payload: Mapping[str, Any], record: Mapping[str, Any]) -> Path:
-    """Write ``payload`` with its provenance ``record`` as compact JSON.
+    """Write ``payload`` with its provenance ``record`` as compact, strict JSON.
+
+    Non-finite floats are written as the strings of :data:`NONFINITE` (JSON has no literal for them);
+    :func:`read_json` reads them back as floats.
 
     Parameters
     ----------
@@ -292,9 +344,64 @@ def write_json(path: str | os.PathLike, payload: Mapping[str, Any], record: Mapp
     out.parent.mkdir(parents=True, exist_ok=True)
     record = {**dict(record), "written": datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
               "elapsed_s": round(time.time() - _T0, 1)}
-    out.write_text(json.dumps({"provenance": record, **payload}, separators=(",", ":"),
-                              allow_nan=True) + "\n")
+    out.write_text(json.dumps(encode_nonfinite({"provenance": record, **payload}), separators=(",", ":"),
+                              allow_nan=False) + "\n")
     return out
+
+
+#: how a data file writes the floats JSON has no literal for (strict JSON, RFC 8259): as these strings,
+#: in any field; :func:`read_json` turns them back into floats.  ``"Infinity"`` is what a field whose
+#: meaning is a time or a cost reached "never" holds; ``"NaN"`` a figure that does not exist for that row
+#: (a flight that ended early, a design without a margin); each file's readers say which fields can hold them.
+NONFINITE: dict[str, float] = {"NaN": math.nan, "Infinity": math.inf, "-Infinity": -math.inf}
+
+
+def encode_nonfinite(obj: Any) -> Any:
+    """``obj`` with every non-finite float replaced by its :data:`NONFINITE` string (nested containers too).
+
+    Parameters
+    ----------
+    obj : object
+        JSON-serializable data (dicts, lists, tuples, numbers, strings).
+
+    Returns
+    -------
+    object
+        The same structure, serializable with ``json.dumps(..., allow_nan=False)``.
+    """
+    if isinstance(obj, float):
+        if math.isnan(obj):
+            return "NaN"
+        if math.isinf(obj):
+            return "Infinity" if obj > 0 else "-Infinity"
+        return obj
+    if isinstance(obj, Mapping):
+        return {k: encode_nonfinite(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [encode_nonfinite(v) for v in obj]
+    return obj
+
+
+def decode_nonfinite(obj: Any) -> Any:
+    """The inverse of :func:`encode_nonfinite`: :data:`NONFINITE` strings back to floats.
+
+    Parameters
+    ----------
+    obj : object
+        Data as parsed by :func:`json.loads`.
+
+    Returns
+    -------
+    object
+        The same structure with ``"NaN"``, ``"Infinity"`` and ``"-Infinity"`` as floats.
+    """
+    if isinstance(obj, str):
+        return NONFINITE.get(obj, obj)
+    if isinstance(obj, dict):
+        return {k: decode_nonfinite(v) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return [decode_nonfinite(v) for v in obj]
+    return obj
 
 
 def read_json(path: str | os.PathLike, require_fresh: bool = False) -> dict[str, Any]:
@@ -310,14 +417,14 @@ def read_json(path: str | os.PathLike, require_fresh: bool = False) -> dict[str,
     Returns
     -------
     dict
-        The whole file (``"provenance"`` included).
+        The whole file (``"provenance"`` included), the :data:`NONFINITE` strings as floats.
     """
     p = Path(path)
     if not p.is_absolute():
         p = ROOT / p
     if not p.is_file():
         raise ValueError(f"path: no data file {p}")
-    data = json.loads(p.read_text())
+    data = decode_nonfinite(json.loads(p.read_text()))
     if require_fresh:
         stale = stale_modules(data.get("provenance", {}))
         if stale:

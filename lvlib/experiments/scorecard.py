@@ -345,6 +345,15 @@ def _full(d, method, key):
     return {n: _get(d, "methods_timing", "full_space", f"{method}/4/{n}", key) for n in _NODES}
 
 
+def _members(d, method) -> str:
+    """How each cell of Tables 3.4-3.5 was solved: the best of an ensemble of perturbed starts."""
+    m = [_get(d, "methods_timing", "full_space", f"{method}/4/{n}", "ensemble", "m") for n in _NODES]
+    if any(x is None for x in m):
+        return "one start per cell"
+    lo, hi = min(m), max(m)
+    return f"each cell the best of {lo if lo == hi else f'{lo}-{hi}'} perturbed starts"
+
+
 def _make_t33_cost(case):
     @_rule(f"T3.3 cost c{case}")
     def row(d):
@@ -383,7 +392,8 @@ def _t34_cost(d):
     ours, diss = _full(d, "dip", "cost_nodal"), {n: TABLE_3_4[n][0] for n in _NODES}
     holds, qual = _cost_rule(ours, diss, _full(d, "dip", "success"))
     return _row("T3.4 cost", "03b_comparison", "Table 3.4 DIP cost, case 4", f"{diss[20]:.0f}", _f(ours[20]),
-                _decide(holds, qual, "Isp, bucket"), "DIP shoots through eq. 3.18: nodal = flown cost",
+                _decide(holds, qual, "Isp, bucket"), "DIP shoots through eq. 3.18: nodal = flown cost; "
+                f"{_members(d, 'dip')}",
                 _COST_RULE, ("Isp, bucket", "aero table", "wind profile", "rate bound"))
 
 
@@ -403,7 +413,7 @@ def _t35_cost(d):
     return _row("T3.5 cost", "03b_comparison", "Table 3.5 PSM cost, case 4", f"{diss[20]:.1f}", _f(ours[20]),
                 _decide(holds, qual, "Isp, bucket"),
                 f"the 1 m/s^2 slack of eq. 3.33 is a relaxation: nodal cost below the optimum, flown miss "
-                f"{_f(None if miss is None else miss / 1e3, '.1f')} km", _COST_RULE,
+                f"{_f(None if miss is None else miss / 1e3, '.1f')} km; {_members(d, 'psm')}", _COST_RULE,
                 ("Isp, bucket", "aero table", "wind profile", "rate bound"))
 
 

@@ -10,15 +10,18 @@ plane) with a rate- and deflection-limited actuator flies it.
 - :mod:`lvlib.flight.plan`       the command on the controller's samples and the loop's frame
 - :mod:`lvlib.flight.controller` the sampled controller from lift-off
 - :mod:`lvlib.flight.simulator`  the compiled step; one flight or many at once
+- :mod:`lvlib.flight.assembly`   :func:`flight_simulator`: scenario, guidance and controller to a simulator in one call
 - :mod:`lvlib.flight.result`     histories, monitors, verdicts
 - :mod:`lvlib.flight.miss`       the terminal miss: guidance, tracking and model mismatch
-- :mod:`lvlib.flight.handover`   this book's analysis: the ramped hand-over at t_0, the error against the
-  reference model's response
+- :mod:`lvlib.flight.handover`   the ramped hand-over at t_0 (this book's variant of the command; the error
+  against the reference model's response is the book's analysis, :mod:`lvlib.experiments.tracking`)
 
 Typical use::
 
+    sim = flight_simulator(sc, guidance, K_schedule, dt=1 / 200)     # or, piece by piece:
     plan = command_plan(sc, guidance, dt=1 / 200)
-    sim = FlightSimulator(Rigid6Model(sc), plan, flight_controller(K_schedule, 1 / 200, plan.t_end))
+    model = Rigid6Model(sc, default_layout(), default_modes())
+    sim = FlightSimulator(model, plan, flight_controller(K_schedule, 1 / 200, plan.t_end))
     flight = sim.fly()                       # one flight, histories at every sample
     batch = sim.fly_batch(P)                 # N flights, P of shape (N, N_PARAMS)
 
@@ -45,8 +48,9 @@ For a dispersion campaign
   :func:`cache_dir` (``$LVLIB_CACHE``, shared by processes of one machine), plus one compilation
   (about 15 s) on a machine that has not built it.
 """
+from lvlib.flight.assembly import flight_simulator
 from lvlib.flight.controller import FlightController, flight_controller
-from lvlib.flight.handover import TrackingBreakdown, handover_join_times, ramped_handover, reference_tracking
+from lvlib.flight.handover import handover_join_times, ramped_handover
 from lvlib.flight.miss import MissDecomposition, miss_decomposition
 from lvlib.flight.params import (
     ACTUATOR,
@@ -74,11 +78,11 @@ __all__ = [
     # controller
     "FlightController", "flight_controller",
     # simulation
-    "FlightOptions", "FlightSimulator", "StateLayout", "cache_dir",
+    "FlightOptions", "FlightSimulator", "StateLayout", "cache_dir", "flight_simulator",
     # results
     "MONITORS", "OUTPUTS", "FAILURES", "Verdict", "verdict", "Flight6", "BatchFlights",
     # terminal miss
     "MissDecomposition", "miss_decomposition",
-    # why a flight misses its attitude bound (this book's analysis)
-    "ramped_handover", "handover_join_times", "TrackingBreakdown", "reference_tracking",
+    # the ramped hand-over (this book's variant of the command)
+    "ramped_handover", "handover_join_times",
 ]

@@ -47,6 +47,7 @@ from lvlib.trajectory.guess import downrange_gravity_turn
 from lvlib.trajectory.problem import TrajectoryProblem, as_problem
 from lvlib.trajectory.result import Guidance, TrajectoryResult, package_result
 from lvlib.trajectory.scaling import ANGLE_LIMIT, LOAD_SCALE, STATE_SCALE
+from lvlib.util.jitter import perturb
 
 __all__ = ["ReferenceOptions", "ReferenceNLP", "reference_nlp", "solve_reference",
            "warm_start_guess", "reference_grid"]
@@ -316,6 +317,9 @@ class ReferenceNLP:
         s_guess = (float(np.max(evaluate3(sc, tk, r, v, th0, ps0, extrapolate=True).qalpha)) / LOAD_SCALE) ** 2
         s_guess = min(s_guess, ubw[-1])
         w0 = np.concatenate([(np.hstack([r, v]) / STATE_SCALE).ravel(), th0, ps0, [s_guess]])
+        # the identity unless a harness asks for perturbed starts: the start, and the problem data by the same
+        # tiny relative amount (data perturbed are felt at every iteration, as another machine's rounding is)
+        w0, p = perturb(w0, "ipopt"), perturb(p, "ipopt", zeros=False)
         tic = time.perf_counter()
         sol = self._solver(x0=w0, p=p, lbx=lbw, ubx=ubw, lbg=lbg, ubg=ubg)
         solver_time = time.perf_counter() - tic

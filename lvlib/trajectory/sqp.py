@@ -42,6 +42,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from lvlib.util.jitter import active, perturb
 from lvlib.util.threads import single_thread_blas
 
 __all__ = ["SQPOptions", "SQPResult", "NLP", "solve_nlp", "STATUS_NONFINITE"]
@@ -286,7 +287,7 @@ class NLP:
                 raise ValueError(f"NLP.solve: p must have {self.np} entries")
         lb = np.full(self.nz, -np.inf) if lbz is None else np.asarray(lbz, float)
         ub = np.full(self.nz, np.inf) if ubz is None else np.asarray(ubz, float)
-        z0 = np.clip(z0, lb, ub)
+        z0 = np.clip(perturb(z0, "slsqp"), lb, ub)     # the identity unless a harness asks for perturbed starts
         if precondition is None:
             T, k = None, 0
         else:
@@ -312,6 +313,7 @@ class NLP:
             J[..., :k] = J[..., :k] @ T
             return J
 
+        noisy = active() is not None
         counts = {"f": 0, "j": 0}
         cache: dict = {}
         last_finite = {"y": None}      # the last iterate whose objective and gradient were finite
@@ -322,6 +324,8 @@ class NLP:
                 counts["f"] += 1
                 f, g = self._f(*self._args(to_z(y), p))
                 fv, gv = float(f), to_y_jac(np.asarray(g).ravel())
+                if noisy:      # rounding noise of another machine's arithmetic, when a harness asks for it
+                    gv = perturb(gv, "slsqp-eval", zeros=False)
                 cache["fz"], cache["fv"] = key, (fv, gv)
                 if np.isfinite(fv) and np.all(np.isfinite(gv)):
                     last_finite["y"] = np.array(y, float)
@@ -334,7 +338,10 @@ class NLP:
                     c, J = fun(*self._args(to_z(y), p))
                     if tag == "gi":
                         counts["j"] += 1
-                    cache[tag], cache[tag + "v"] = key, (np.asarray(c).ravel(), to_y_jac(np.asarray(J)))
+                    c, J = np.asarray(c).ravel(), to_y_jac(np.asarray(J))
+                    if noisy:
+                        c, J = perturb(c, "slsqp-eval", zeros=False), perturb(J, "slsqp-eval", zeros=False)
+                    cache[tag], cache[tag + "v"] = key, (c, J)
                 return cache[tag + "v"]
             return (lambda y: val(y)[0]), (lambda y: val(y)[1])
 

@@ -37,6 +37,7 @@ from lvlib.trajectory.problem import TrajectoryProblem
 from lvlib.trajectory.result import TrajectoryResult
 from lvlib.trajectory.scaling import LOAD_SCALE, VMC_PREY_SCALE, VMC_REFERENCE_POINT_SCALE
 from lvlib.trajectory.vmc import Subspace, VMCOptions, VMCProblem, VMCSolution
+from lvlib.util.jitter import perturb
 
 __all__ = ["CorrectionOptions", "CorrectionQP", "solve_svmc", "svmc_from_problem"]
 
@@ -193,15 +194,15 @@ class CorrectionQP:
         Raises
         ------
         RuntimeError
-            If the QP solver returns no solution.
+            If the QP solver returns no solution or gives up (cvxpy's ``SolverError``).
         """
         p = self.prob
         c, Jup = p.constraints(u, sub)                 # Jacobian w.r.t. [u, p]
         A = p.precondition(u, sub)                     # whitened v-steps: dv = A dw
         Jw = Jup.copy()
         Jw[:, :p.nu] = Jup[:, :p.nu] @ A
-        self.J.value = Jw
-        self.c.value = c
+        self.J.value = perturb(Jw, "qp", zeros=False)       # perturb: the identity unless a harness asks for it
+        self.c.value = perturb(c, "qp", zeros=False)
         self.lim.value = self.limits(u, sub, scale)
         qp = self.qp
         if improve:
@@ -210,8 +211,13 @@ class CorrectionQP:
             Jqw[:, :p.nu] = Jq[:, :p.nu] @ A
             self.q.value, self.Jq.value = q, Jqw
             qp = self.qp_improve
+        from cvxpy.error import SolverError
+
         tic = time.perf_counter()
-        qp.solve(solver=self.options.solver)
+        try:
+            qp.solve(solver=self.options.solver)
+        except SolverError as exc:        # the solver gave up: reported like a QP without solution
+            raise RuntimeError(f"constraint-correction QP failed: {self.options.solver} gave up ({exc})") from exc
         wall = time.perf_counter() - tic
         if self.d.value is None:
             raise RuntimeError(f"constraint-correction QP failed: {qp.status}")

@@ -41,6 +41,7 @@ from lvlib.control.uncertainty import (
     sample_uniform,
     sample_vertices,
 )
+from lvlib.util.jitter import perturb
 
 __all__ = ["WorstCase", "lower_bound_at", "worst_case"]
 
@@ -191,7 +192,7 @@ def lower_bound_at(nominal: PlantParams, controller: control.StateSpace, omega: 
     x0 = np.concatenate([np.asarray(x0, float), [max(np.abs(x0).max(), 0.3)]])
     bounds = [(-smax, smax)] * NPARAM + [(0.0, smax)]
     try:
-        res = minimize(lambda x: x[-1], x0, jac=lambda x: np.r_[np.zeros(NPARAM), 1.0],
+        res = minimize(lambda x: x[-1], perturb(x0, "mu-lower"), jac=lambda x: np.r_[np.zeros(NPARAM), 1.0],
                        constraints=cons, bounds=bounds, method="SLSQP",
                        options={"maxiter": 100, "ftol": 1e-10})
     except (ValueError, np.linalg.LinAlgError):

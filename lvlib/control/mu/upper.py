@@ -21,6 +21,7 @@ import slycot
 
 from lvlib.control.checks import check_frequencies, check_int, check_lti
 from lvlib.control.lti import ss_freqresp
+from lvlib.util.jitter import perturb
 
 __all__ = ["complex_mu_upper", "dg_upper", "dg_scaling_matrices", "mu_upper"]
 
@@ -264,7 +265,7 @@ def _batch_bfgs(Z: np.ndarray, theta0: np.ndarray, iters: int = 60,
     Returns the certified bounds ``sqrt(lambda_max)`` at the final scalings and the scalings.
     """
     F, p = Z.shape[0], theta0.shape[1]
-    th = theta0.copy()
+    th = np.array(perturb(theta0, "mu-upper"), dtype=float)   # the identity unless a harness asks for it
     f, g = _dg_fg(th, Z, pairs)
     Hi = np.broadcast_to(np.eye(p), (F, p, p)).copy()
     for _ in range(iters):
