@@ -26,7 +26,7 @@ import numpy as np
 
 from lvlib.campaign import DEFAULT_BATCH_SIZE, TRACKING, FlightBatch, default_spec, run_campaign
 from lvlib.experiments.flight_study import case4_simulator
-from lvlib.experiments.provenance import ROOT, provenance, write_json
+from lvlib.experiments.provenance import ROOT, inputs_read, provenance, read_json, write_json
 from lvlib.flight import PARAM_NAMES
 
 SEED = 16
@@ -69,11 +69,13 @@ def main() -> None:
     settings = {"n": args.n, "workers": args.workers, "batch_size": args.batch_size, "controller": "hinf",
                 "address": args.address is not None, "max_batches": args.max_batches}
     record = provenance(__file__, seeds={"campaign": SEED}, settings=settings)
-    key = hashlib.sha256(json.dumps([record["closure"], args.n, args.batch_size, SEED]).encode()).hexdigest()[:12]
-    out_dir = ROOT / "_build" / "campaign" / f"dispersion-{key}"
     t_build = time.perf_counter()
     sim = case4_simulator("hinf")
     build_time = time.perf_counter() - t_build
+    # the store's name: the sources, the data files the simulator was built from, and the campaign's size
+    key = hashlib.sha256(json.dumps([record["closure"], record["script_hash"], inputs_read(), args.n,
+                                     args.batch_size, SEED]).encode()).hexdigest()[:12]
+    out_dir = ROOT / "_build" / "campaign" / f"dispersion-{key}"
     spec = default_spec(sim.model.scenario)
     res = run_campaign(FlightBatch(sim), args.n, spec, seed=SEED, batch_size=args.batch_size, address=args.address,
                        n_workers=args.workers, out_dir=out_dir, progress=True, max_batches=args.max_batches)
@@ -90,7 +92,16 @@ def main() -> None:
         "histograms": _histograms(res),
         "miss_vs_propulsion": _miss_sample(res),
     }
-    write_json(ROOT / "data" / "campaign_dispersion.json", payload, record)
+    target = ROOT / "data" / "campaign_dispersion.json"
+    if res.n_computed < res.n_batches and target.is_file():
+        # resumed: this run's clock covers only the batches it flew; keep the timing of the run that flew the
+        # rest when it came from the same store, and say so
+        old = read_json(target)
+        if old.get("per_flight_table") == payload["per_flight_table"]:
+            payload["timing"] = {**old["timing"], "resumed_batches_this_run": res.n_computed}
+            print(f"resumed a store with {res.n_batches - res.n_computed} batches flown before: timing kept from "
+                  "the run that flew them", flush=True)
+    write_json(target, payload, record)
     s = payload["summary"]
     print(f"{s['n_flights']} of {args.n} flights (complete: {s['complete']}), passed {s['passed']}")
     print(json.dumps(s["failures"], indent=1))

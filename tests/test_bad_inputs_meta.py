@@ -24,6 +24,7 @@ NO_INPUT: dict[str, str] = {
     "lvlib.models.scenario.assumptions": "takes no arguments",
     "lvlib.util.threads.single_thread_blas": "takes no arguments",
     "lvlib.experiments.provenance.arithmetic": "takes no arguments",
+    "lvlib.experiments.provenance.inputs_read": "takes no arguments",
     **{f"lvlib.experiments.provenance.{n}": "any object is valid input: what is not a non-finite float (or its "
        "string) passes through unchanged" for n in ("encode_nonfinite", "decode_nonfinite")},
     **{f"lvlib.models.{n}": "result record built by the library, not user input" for n in (

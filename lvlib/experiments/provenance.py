@@ -4,14 +4,17 @@ Every generating script (``scripts/*.py``) writes, beside its results, a ``prove
 (:func:`provenance`): the git commit, whether the lvlib sources had uncommitted changes, the seeds,
 the package versions, the machine, and a hash of every lvlib source file in the script's **import
 closure**: the modules the script imports, the modules those import, and so on, followed through
-the import statements themselves (function-level imports included).  A package ``__init__`` counts
-only where it is imported by name (``from lvlib.control import lqg`` reads ``lvlib/control/lqg.py``,
-not the package's re-exports).  Each file is hashed after removing its docstrings, comments and
-formatting (the hash of ``ast.unparse`` of the docstring-free syntax tree), so editing prose does
-not make data stale, and editing code does.
+the import statements themselves (function-level imports included), the hash of the script itself,
+and the content hash of every data file the script read (:func:`read_json` notes each read).  A
+package ``__init__`` counts only where it is imported by name (``from lvlib.control import lqg``
+reads ``lvlib/control/lqg.py``, not the package's re-exports).  Each file is hashed after removing
+its docstrings, comments and formatting (the hash of ``ast.unparse`` of the docstring-free syntax
+tree), so editing prose does not make data stale, and editing code does.
 
-:func:`stale_modules` recomputes the closure of the recorded script from today's sources and lists
-the modules whose hash changed; a test runs it over every data file.
+:func:`staleness` says why a file is stale: a module of the closure changed, the script changed, a
+data file it read changed (or is gone), or it was written from uncommitted sources; a test runs it over
+every data file.  :func:`version_drift` lists the numerical packages whose major/minor version differs
+from the one recorded (a reason to expect other last digits, not staleness).
 """
 from __future__ import annotations
 
@@ -30,9 +33,9 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-__all__ = ["ROOT", "NONFINITE", "encode_nonfinite", "decode_nonfinite", "arithmetic", "import_closure", "code_hash",
-           "source_hash", "closure_hashes", "provenance",
-           "stale_modules", "write_json", "read_json"]
+__all__ = ["ROOT", "NONFINITE", "NUMERICAL_STACK", "encode_nonfinite", "decode_nonfinite", "arithmetic",
+           "import_closure", "code_hash", "source_hash", "closure_hashes", "content_hash", "inputs_read",
+           "provenance", "stale_modules", "staleness", "version_drift", "write_json", "read_json"]
 
 #: the folder that holds the ``lvlib`` package's sources
 _PACKAGE_PARENT = Path(__file__).resolve().parents[2]
@@ -52,6 +55,8 @@ def _repository_root() -> Path:
 #: imported from; for an lvlib installed elsewhere (``pip install .``), ``$LVLIB_ROOT`` or the current directory
 ROOT = _repository_root()
 _PACKAGES = ("numpy", "scipy", "casadi", "control", "slycot", "cvxpy", "clarabel", "threadpoolctl")
+#: the packages whose major/minor version :func:`version_drift` compares: the ones that compute the results
+NUMERICAL_STACK = ("numpy", "scipy", "casadi", "control", "slycot", "cvxpy")
 
 
 def _module_file(name: str) -> Path | None:
@@ -261,16 +266,19 @@ def provenance(script: str | os.PathLike, seeds: Mapping[str, Any] | None = None
     Returns
     -------
     dict
-        ``script, argv, commit, lvlib_dirty (list of uncommitted lvlib files), seeds, settings,
-        versions, machine (with the BLAS kernels and NumPy dispatch of :func:`arithmetic`), closure
-        (module -> hash)``; :func:`write_json` adds ``written`` (UTC) and
+        ``script, script_hash (:func:`code_hash` of the script), argv, commit, lvlib_dirty (uncommitted
+        lvlib files, and the script if it is uncommitted), seeds, settings, versions, machine (with the
+        BLAS kernels and NumPy dispatch of :func:`arithmetic`), closure (module -> hash)``;
+        :func:`write_json` adds ``inputs`` (data file -> :func:`content_hash`, every file read through
+        :func:`read_json` in this process so far, the written file itself left out), ``written`` (UTC) and
         ``elapsed_s`` (seconds since the generating script imported this module: its run time).
     """
     path = Path(script)
     path = (path if path.is_absolute() else ROOT / path).resolve()
     if not path.is_file():
         raise ValueError(f"script: no such file {script!r}")
-    dirty = [ln[3:] for ln in _git("status", "--porcelain", "--", "lvlib").splitlines() if ln.strip()]
+    rel = path.relative_to(ROOT)
+    dirty = [ln[3:] for ln in _git("status", "--porcelain", "--", "lvlib", str(rel)).splitlines() if ln.strip()]
     versions = {"python": platform.python_version()}
     for pkg in _PACKAGES:
         try:
@@ -278,7 +286,8 @@ def provenance(script: str | os.PathLike, seeds: Mapping[str, Any] | None = None
         except metadata.PackageNotFoundError:
             versions[pkg] = None
     return {
-        "script": str(path.relative_to(ROOT)),
+        "script": str(rel),
+        "script_hash": code_hash(path.read_text()),
         "argv": sys.argv[1:],
         "commit": _git("rev-parse", "--short=12", "HEAD").strip() or "unknown",
         "lvlib_dirty": dirty,
@@ -314,6 +323,130 @@ def stale_modules(record: Mapping[str, Any]) -> dict[str, tuple[str | None, str 
     return {m: (old.get(m), new.get(m)) for m in sorted(set(old) | set(new)) if old.get(m) != new.get(m)}
 
 
+def _git_commit_known(commit: str) -> bool | None:
+    """Whether ``commit`` is in this repository (None when git or a full history is not available)."""
+    if not commit or commit == "unknown":
+        return False
+    if _git("rev-parse", "--is-shallow-repository") != "false":
+        return None
+    return bool(_git("rev-parse", "--quiet", "--verify", f"{commit}^{{commit}}"))
+
+
+def staleness(record: Mapping[str, Any]) -> dict[str, Any]:
+    """Every reason the data written with ``record`` no longer follows from today's files.
+
+    Parameters
+    ----------
+    record : mapping
+        A provenance record (:func:`provenance`), e.g. ``read_json(f)["provenance"]``.
+
+    Returns
+    -------
+    dict
+        Empty when the data is fresh; else some of: ``"modules"`` (:func:`stale_modules`), ``"script"``
+        (``(recorded, current)`` script hash; current None if the script is gone), ``"inputs"`` (``{file:
+        (recorded, current)}`` content hashes of the data files it read, current None if the file is gone),
+        ``"dirty"`` (the uncommitted sources it was written from), ``"commit"`` (a recorded commit this
+        repository does not hold).
+    """
+    out: dict[str, Any] = {}
+    mods = stale_modules(record)
+    if mods:
+        out["modules"] = mods
+    script = ROOT / record["script"]
+    now = code_hash(script.read_text()) if script.is_file() else None
+    if record.get("script_hash") != now:
+        out["script"] = (record.get("script_hash"), now)
+    changed = {}
+    for name, h in dict(record.get("inputs", {})).items():
+        f = ROOT / name
+        cur = content_hash(_load(f)) if f.is_file() else None
+        if cur != h:
+            changed[name] = (h, cur)
+    if changed:
+        out["inputs"] = changed
+    if record.get("lvlib_dirty"):
+        out["dirty"] = list(record["lvlib_dirty"])
+    if _git_commit_known(str(record.get("commit", ""))) is False:
+        out["commit"] = record.get("commit")
+    return out
+
+
+def _major_minor(v: str | None) -> tuple[str, ...] | None:
+    return None if v is None else tuple(str(v).split(".")[:2])
+
+
+def version_drift(record: Mapping[str, Any]) -> dict[str, tuple[str | None, str | None]]:
+    """Packages of :data:`NUMERICAL_STACK` whose major.minor version differs from the recorded one.
+
+    Parameters
+    ----------
+    record : mapping
+        A provenance record (:func:`provenance`).
+
+    Returns
+    -------
+    dict
+        ``{package: (recorded version, installed version)}``; empty when the stack matches.  Other
+        versions are not staleness (the sources are the same), but a reason for last digits to differ.
+    """
+    if not isinstance(record, Mapping):
+        raise TypeError(f"record: must be a provenance record (a mapping), got {type(record).__name__}")
+    rec = dict(record.get("versions", {}))
+    out = {}
+    for pkg in NUMERICAL_STACK:
+        try:
+            cur = metadata.version(pkg)
+        except metadata.PackageNotFoundError:
+            cur = None
+        if _major_minor(rec.get(pkg)) != _major_minor(cur):
+            out[pkg] = (rec.get(pkg), cur)
+    return out
+
+
+def content_hash(data: Mapping[str, Any]) -> str:
+    """SHA-256 of a data file's results, its provenance left out (first 16 hex characters).
+
+    Two runs that computed the same numbers have the same content hash, whenever and wherever they ran.
+
+    Parameters
+    ----------
+    data : mapping
+        A data file as :func:`read_json` returns it (or as parsed JSON).
+
+    Returns
+    -------
+    str
+        Hex digest of the canonical JSON (sorted keys, strict) of every key but ``"provenance"``.
+    """
+    if not isinstance(data, Mapping):
+        raise TypeError(f"data: must be a data file's content (a mapping), got {type(data).__name__}")
+    body = encode_nonfinite({k: v for k, v in data.items() if k != "provenance"})
+    text = json.dumps(body, sort_keys=True, separators=(",", ":"), allow_nan=False)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+#: data files read through :func:`read_json` in this process: repository-relative name -> content hash
+_READ: dict[str, str] = {}
+
+
+def inputs_read() -> dict[str, str]:
+    """The data files this process has read through :func:`read_json`, with their content hashes.
+
+    Returns
+    -------
+    dict
+        Repository-relative path (``"data/x.json"``) to :func:`content_hash`; files outside the
+        repository are named by their absolute path.
+    """
+    return dict(_READ)
+
+
+def _relative(p: Path) -> str:
+    p = p.resolve()
+    return str(p.relative_to(ROOT)) if p.is_relative_to(ROOT) else str(p)
+
+
 def write_json(path: str | os.PathLike, payload: Mapping[str, Any], record: Mapping[str, Any]) -> Path:
     """Write ``payload`` with its provenance ``record`` as compact, strict JSON.
 
@@ -342,7 +475,8 @@ def write_json(path: str | os.PathLike, payload: Mapping[str, Any], record: Mapp
     if not out.is_absolute():
         out = ROOT / out
     out.parent.mkdir(parents=True, exist_ok=True)
-    record = {**dict(record), "written": datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
+    inputs = {k: v for k, v in sorted(_READ.items()) if k != _relative(out)}
+    record = {**dict(record), "inputs": inputs, "written": datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
               "elapsed_s": round(time.time() - _T0, 1)}
     out.write_text(json.dumps(encode_nonfinite({"provenance": record, **payload}), separators=(",", ":"),
                               allow_nan=False) + "\n")
@@ -424,12 +558,17 @@ def read_json(path: str | os.PathLike, require_fresh: bool = False) -> dict[str,
         p = ROOT / p
     if not p.is_file():
         raise ValueError(f"path: no data file {p}")
-    data = decode_nonfinite(json.loads(p.read_text()))
+    data = _load(p)
+    _READ[_relative(p)] = content_hash(data)
     if require_fresh:
-        stale = stale_modules(data.get("provenance", {}))
+        stale = staleness(data.get("provenance", {}))
         if stale:
-            raise RuntimeError(f"{p.name} is stale: sources changed since it was computed: {sorted(stale)}")
+            raise RuntimeError(f"{p.name} is stale: {sorted(stale)} changed since it was computed: {stale}")
     return data
+
+
+def _load(p: Path) -> dict[str, Any]:
+    return decode_nonfinite(json.loads(p.read_text()))
 
 
 def _iter_records(paths: Iterable[Path]):  # pragma: no cover - helper for the command line
@@ -439,5 +578,5 @@ def _iter_records(paths: Iterable[Path]):  # pragma: no cover - helper for the c
 
 if __name__ == "__main__":  # pragma: no cover
     for p, rec in _iter_records(sorted((ROOT / "data").glob("*.json"))):
-        status = "no provenance" if rec is None else (stale_modules(rec) or "fresh")
+        status = "no provenance" if rec is None else (staleness(rec) or "fresh")
         print(f"{p.name}: {status}")
