@@ -3,7 +3,7 @@
 #   make test          install into .venv if needed, ruff, unit tests, nbval over every chapter
 #   make test-portable nbval again under every other OpenBLAS kernel and NumPy dispatch level the CPU has, and with
 #                      perturbed solver starts (outputs must not depend on the CPU)
-#   make data          regenerate every data file under data/ (long; progress bar)
+#   make data          regenerate the stale data files under data/, upstream first (long; progress bar)
 #   make execute       re-execute every chapter in place (after changing lvlib or data/; commit the outputs)
 #   make html          render the committed chapter outputs (no execution; what CI checks)
 #   make check-html    open every rendered page in headless Chromium, offline, and check it

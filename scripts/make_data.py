@@ -151,6 +151,19 @@ def main(argv: list[str]) -> int:
     tic = time.perf_counter()
     bar = tqdm(total=len(JOBS), unit="script", desc="make data")
 
+    decided: dict[str, list[str]] = {}
+
+    def reasons_for(job: Job) -> list[str]:
+        if args.only:
+            return ["named"] if job.script in args.only else []
+        if args.force:
+            return ["--force"] if job.writes else []
+        reasons = why_stale(job) if job.writes else []
+        if args.dry_run and job.writes:
+            reasons += [f"upstream {u} would run" for u in sorted({made_by[f] for f in job.reads
+                                                                   if f in made_by} & set(ran))]
+        return reasons
+
     def upstream_busy(job: Job) -> bool:
         up = {made_by[f] for f in job.reads if f in made_by}
         return any(u not in done for u in up)
@@ -172,15 +185,9 @@ def main(argv: list[str]) -> int:
         for job in list(pending):
             if upstream_busy(job):
                 continue
-            if args.only:
-                reasons = ["named"] if job.script in args.only else []
-            elif args.force:
-                reasons = ["--force"] if job.writes else []
-            else:
-                reasons = why_stale(job) if job.writes else []
-                if args.dry_run and job.writes:
-                    reasons += [f"upstream {u} would run" for u in sorted({made_by[f] for f in job.reads
-                                                                           if f in made_by} & set(ran))]
+            if job.script not in decided:     # once its upstream is done, its files no longer change under it
+                decided[job.script] = reasons_for(job)
+            reasons = decided[job.script]
             if not reasons:
                 pending.remove(job)
                 done.add(job.script)
