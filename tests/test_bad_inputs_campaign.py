@@ -33,6 +33,9 @@ def rc(fn=FN, n=10, spec=SPEC, **kw):
 
 C = "lvlib.campaign."
 CASES = [
+    Bad(C + "runner.run_campaign", lambda: rc(progress="no"), "progress must be True or False", TypeError,
+        label="progress str"),
+    Bad(C + "runner.run_campaign", lambda: rc(connect_timeout=0.0), "connect_timeout must be in", label="timeout 0"),
     # dispersions
     Bad(C + "dispersions.Dispersion", lambda: lc.Dispersion("cd_scale", "lognormal", 1.0, 0.1), "law"),
     Bad(C + "dispersions.Dispersion", lambda: lc.Dispersion("cd", "uniform", 0.9, 1.1), "name", label="name"),

@@ -60,6 +60,8 @@ CASES = [
     Bad(F + "params.Actuator", lambda: lf.Actuator(rate_max=0.0), "rate_max"),
     Bad(F + "params.Actuator", lambda: lf.Actuator(omega="fast"), "omega", TypeError, label="type"),
     Bad(F + "params.Sensor", lambda: lf.Sensor(bias_pitch=np.inf), "bias_pitch"),
+    Bad(F + "params.Sensor", lambda: lf.Sensor(station=-5.0), r"Sensor: station must be in \[0, inf\]",
+        label="aft of the nozzle"),
     Bad(F + "params.Criteria", lambda: lf.Criteria(actuator_use_max=1.5), "actuator_use_max"),
     Bad(F + "params.Criteria", lambda: lf.Criteria(divergence=0.01), "divergence", label="divergence"),
     Bad(F + "params.FlightParams", lambda: lf.FlightParams(Perturbation6()), "wind"),
@@ -122,6 +124,10 @@ CASES = [
         "steps", label="span"),
     # results
     Bad(F + "result.verdict", lambda: lf.verdict({"qalpha": 1.0}, 0.1, 0.3), "missing"),
+    Bad(F + "result.verdict", lambda: lf.verdict({**MON, "fail_code": np.nan}, 0.1, 0.3), "fail_code must be one of",
+        label="fail_code nan"),
+    Bad(F + "result.verdict", lambda: lf.verdict({**MON, "fail_code": 7}, 0.1, 0.3), "fail_code must be one of",
+        label="fail_code unknown"),
     Bad(F + "result.verdict", lambda: lf.verdict(MON, 0.0, 0.3), "delta_max", label="limit"),
     Bad(F + "result.verdict", lambda: lf.verdict(MON, 0.1, 0.3, criteria="strict"), "criteria", TypeError,
         label="criteria"),
@@ -188,3 +194,11 @@ def test_every_flight_callable_has_a_case():
     names |= {f"{o.__module__}.{o.__qualname__}" for m in (fs, tr) for o in (getattr(m, n) for n in m.__all__)
               if callable(o)}
     assert not names - covered - set(NO_INPUT), sorted(names - covered - set(NO_INPUT))
+
+
+def test_verdict_counts_an_unmeasured_monitor_as_not_met():
+    """A NaN monitor (not measured, e.g. a flight that ended before the settled window) fails its check."""
+    v = lf.verdict({**MON, "error_settled": np.nan}, 0.1, 0.3)
+    assert v.checks["attitude"][2] is False and not v.passed
+    assert all(ok for k, (_, _, ok) in v.checks.items() if k != "attitude")
+    assert lf.verdict(MON, 0.1, 0.3).passed

@@ -75,6 +75,9 @@ CASES = [
     Bad(S + "analysis.check_controller", lambda: ls.check_controller(K3), "controller"),
     Bad(S + "analysis.check_controller", lambda: ls.check_controller("K"), "controller", TypeError, label="type"),
     Bad(S + "analysis.controller_at", lambda: ls.controller_at(3.0, 1.0), "controller", TypeError),
+    Bad(S + "analysis.controller_at", lambda: ls.controller_at(SCHED, np.nan), "t must be finite", label="t nan"),
+    Bad(S + "polytopic.controller_distance", lambda: ls.controller_distance(K, K, []), "omega: at least one",
+        label="no frequency"),
     Bad(S + "analysis.frozen_margins", lambda: ls.frozen_margins(PLANT, K, [-5.0]), "times"),
     Bad(S + "analysis.FrozenMargins", lambda: replace(FM, pm_deg=np.zeros(3)), "pm_deg"),
     Bad(S + "analysis.sampled_stability", lambda: ls.sampled_stability(PLANT, K, [30.0], n=0), "n"),
@@ -141,3 +144,14 @@ def test_step_methods_document_that_they_do_not_check():
     with pytest.raises((ValueError, IndexError)):
         DS.step(0, np.zeros(3), 0.0, 0.0)
     assert KD.dt == 0.01
+
+
+def test_controller_at_holds_the_nearest_vertex_outside_the_schedule():
+    """Documented: a schedule has no end of validity of its own; before the first and after the last vertex
+    it holds that vertex's controller (the book's schedule holds its 120 s vertex to burnout at 125 s)."""
+    two = ls.polytopic_controller([K, control.ss(K.A, 2.0 * K.B, K.C, 2.0 * K.D)], [20.0, 60.0])
+    assert not np.array_equal(two.at(20.0).B, two.at(60.0).B)
+    for t, vertex in ((500.0, 60.0), (0.0, 20.0)):
+        held, at_vertex = ls.controller_at(two, t), two.at(vertex)
+        for a, b in zip((held.A, held.B, held.C, held.D), (at_vertex.A, at_vertex.B, at_vertex.C, at_vertex.D)):
+            np.testing.assert_array_equal(a, b)

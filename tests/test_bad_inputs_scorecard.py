@@ -16,6 +16,7 @@ CASES = [
     Bad(f"{_S}.load_data", lambda: sc.load_data("/nonexistent/lvlib-root", control={}), "root"),
     Bad(f"{_S}.load_data", lambda: sc.load_data(control=[1, 2]), "control", TypeError),
     Bad(f"{_S}.scorecard", lambda: sc.scorecard([1, 2]), "data", TypeError),
+    Bad(f"{_S}.scorecard", lambda: sc.scorecard({}), r"data: missing \['methods_timing'", label="empty"),
     Bad(f"{_S}.sensitivity", lambda: sc.sensitivity("data"), "data", TypeError),
     Bad(f"{_S}.verdict_counts", lambda: sc.verdict_counts(["reproduced"]), "rows", TypeError),
 ] if "scorecard" in lvlib.experiments.__all__ else []

@@ -11,6 +11,15 @@ P = "lvlib.experiments.provenance."
 R = "lvlib.util.report."
 REC = {"script": "scripts/bench_vmc.py", "closure": {}}
 
+def _truncated(text: str = '{"provenance": {"script": "scripts/x.py", "clos') -> str:
+    import tempfile
+
+    f = tempfile.NamedTemporaryFile("w", suffix=".json", delete=False)
+    f.write(text)
+    f.close()
+    return f.name
+
+
 CASES = [
     Bad(R + "fmt", lambda: report.fmt(1.0, 3), "spec", TypeError),
     Bad(R + "format_table", lambda: report.format_table([(1, 2)], ["a"]), "row 0"),
@@ -31,6 +40,8 @@ CASES = [
     Bad(P + "write_json", lambda: pv.write_json("/tmp/x.json", {"provenance": 1}, REC), "payload"),
     Bad(P + "write_json", lambda: pv.write_json("/tmp/x.json", [1, 2], REC), "payload", TypeError, "list"),
     Bad(P + "read_json", lambda: pv.read_json("data/no_such_file.json"), "path"),
+    Bad(P + "read_json", lambda: pv.read_json(_truncated()), "path: .* is not a readable data file", label="truncated"),
+    Bad(P + "read_json", lambda: pv.read_json(_truncated("[1, 2]")), "holds a JSON list", label="list"),
 ]
 
 

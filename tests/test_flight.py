@@ -252,6 +252,11 @@ def test_bad_input_before_the_flight_starts(short_sim):
         short_sim.fly(controller=other)
     with pytest.raises(ValueError, match="log_every"):
         short_sim.fly_batch(_params(), log_every=0)
+    nominal = lf.FlightParams.nominal(SC)
+    with pytest.raises(ValueError, match=r"sensor station 1000\.0 m lies beyond the vehicle \(length 47 m\)"):
+        short_sim.fly(replace(nominal, sensor=lf.Sensor(station=1000.0)))
+    with pytest.raises(ValueError, match=r"sensor station 20\.0 m: the bending modes' slopes are those at 35 m"):
+        short_sim.fly(replace(nominal, sensor=lf.Sensor(station=20.0)))
 
 
 def test_virtual_machine_and_compiled_step_agree(sim):

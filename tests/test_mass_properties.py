@@ -163,3 +163,13 @@ CASES = [
 @pytest.mark.parametrize("case", CASES, ids=[c.id for c in CASES])
 def test_bad_input(case):
     run(case)
+
+
+@pytest.mark.parametrize("change, what", [
+    (dict(length=39.0), "tank 'tank' at station 40.0"),
+    (dict(bodies=(mp.Body("body", VEH.m0 - 1_000.0, -1.0, 20.0, 1.0),)), "body 'body' at station -1.0"),
+])
+def test_layout_refuses_a_station_off_the_vehicle(change, what):
+    """Stations run from the nozzle exit plane (0) to the nose tip (length): a part off the vehicle is an error."""
+    with pytest.raises(ValueError, match=what.replace("(", r"\(") + " m lies off the vehicle"):
+        _one_body_layout().replace(**change)

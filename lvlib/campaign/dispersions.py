@@ -33,13 +33,12 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import numbers
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from lvlib.control import params as cp
-from lvlib.control.checks import check_seed
+from lvlib.control.checks import check_real, check_seed
 from lvlib.flight.params import N_PARAMS, PARAM_NAMES, FlightParams, check_param_matrix
 from lvlib.models.scenario import Scenario, check_scenario
 from lvlib.models.wind import REFERENCE_PEAK
@@ -53,15 +52,6 @@ LAWS: tuple[str, ...] = ("uniform", "normal", "fixed")
 #: speed [m/s] and direction [rad] (they set ``wind_peak_y`` and ``wind_peak_z``).
 DERIVED: tuple[str, ...] = ("wind_speed", "wind_direction")
 _DEG = math.pi / 180.0
-
-
-def _real(v: object, name: str) -> float:
-    if isinstance(v, bool) or not isinstance(v, numbers.Real):
-        raise TypeError(f"{name} must be a real number, got {type(v).__name__}")
-    x = float(v)
-    if not math.isfinite(x):
-        raise ValueError(f"{name} must be finite, got {v!r}")
-    return x
 
 
 @dataclass(frozen=True)
@@ -102,8 +92,8 @@ class Dispersion:
                              f"{self.name!r}")
         if self.law not in LAWS:
             raise ValueError(f"Dispersion {self.name}: law must be one of {LAWS}, got {self.law!r}")
-        a = _real(self.a, f"Dispersion {self.name}: a")
-        b = _real(self.b, f"Dispersion {self.name}: b")
+        a = check_real(self.a, f"Dispersion {self.name}: a")
+        b = check_real(self.b, f"Dispersion {self.name}: b")
         if self.law == "uniform" and b < a:
             raise ValueError(f"Dispersion {self.name}: uniform needs a <= b, got [{a!r}, {b!r}]")
         if self.law == "normal" and b <= 0:

@@ -45,7 +45,7 @@ import numpy as np
 
 from lvlib.campaign.batch import COLUMNS, TRACKING, FlightBatch, check_batch_output
 from lvlib.campaign.dispersions import DispersionSpec, sample
-from lvlib.control.checks import check_seed
+from lvlib.control.checks import check_bool, check_int, check_real, check_seed
 from lvlib.flight.params import PARAM_NAMES
 from lvlib.flight.result import FAILURES, MONITORS, verdict
 from lvlib.flight.simulator import FlightSimulator
@@ -66,14 +66,6 @@ _PARAM_PREFIX = "param."
 _DAMAGED_PREFIX = ".damaged-"
 #: seconds to wait for a scheduler given by address before refusing it
 DEFAULT_CONNECT_TIMEOUT: float = 10.0
-
-
-def _check_int(v: object, name: str, lo: int) -> int:
-    if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
-        raise TypeError(f"{name} must be an integer, got {type(v).__name__}")
-    if v < lo:
-        raise ValueError(f"{name} must be >= {lo}, got {v!r}")
-    return int(v)
 
 
 def batch_bounds(n_flights: int, batch_size: int) -> list[tuple[int, int]]:
@@ -99,8 +91,8 @@ def batch_bounds(n_flights: int, batch_size: int) -> list[tuple[int, int]]:
     ValueError
         Arguments below 1.
     """
-    n = _check_int(n_flights, "n_flights", 1)
-    b = _check_int(batch_size, "batch_size", 1)
+    n = check_int(n_flights, "n_flights", lo=1)
+    b = check_int(batch_size, "batch_size", lo=1)
     return [(s, min(s + b, n)) for s in range(0, n, b)]
 
 
@@ -255,7 +247,7 @@ class CampaignResult:
         ValueError
             Unknown name, ``k < 1``.
         """
-        k = _check_int(k, "k", 1)
+        k = check_int(k, "k", lo=1)
         x = self.quantity(name)
         key = np.where(np.isfinite(x), x, -np.inf)
         order = np.lexsort((self.index, -key))[:k]
@@ -642,21 +634,20 @@ def run_campaign(fly_batch: object, n_flights: int, spec: DispersionSpec, *, see
     if not callable(fly_batch):
         raise TypeError(f"fly_batch must be a FlightSimulator or a callable batch function, got "
                         f"{type(fly_batch).__name__}")
-    n = _check_int(n_flights, "n_flights", 1)
+    n = check_int(n_flights, "n_flights", lo=1)
     if not isinstance(spec, DispersionSpec):
         raise TypeError(f"spec must be a DispersionSpec, got {type(spec).__name__}")
     seed = check_seed(seed)
-    batch_size = _check_int(batch_size, "batch_size", 1)
-    n_workers = _check_int(n_workers, "n_workers", 1)
+    batch_size = check_int(batch_size, "batch_size", lo=1)
+    n_workers = check_int(n_workers, "n_workers", lo=1)
     if max_batches is not None:
-        max_batches = _check_int(max_batches, "max_batches", 1)
+        max_batches = check_int(max_batches, "max_batches", lo=1)
     if address is not None and not isinstance(address, str):
         raise TypeError(f"address must be a scheduler address string or None, got {type(address).__name__}")
     if not isinstance(out_dir, (str, os.PathLike)):
         raise TypeError(f"out_dir must be a path, got {type(out_dir).__name__}")
-    if isinstance(connect_timeout, bool) or not isinstance(connect_timeout, (int, float)) \
-            or not (math.isfinite(connect_timeout) and connect_timeout > 0):
-        raise ValueError(f"connect_timeout must be a positive number of seconds, got {connect_timeout!r}")
+    connect_timeout = check_real(connect_timeout, "connect_timeout", lo=0.0, lo_open=True)
+    progress = check_bool(progress, "progress")
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
         raise ValueError(f"out_dir: {out} exists and is not a directory; give a directory (it is created)")

@@ -568,7 +568,13 @@ def read_json(path: str | os.PathLike, require_fresh: bool = False) -> dict[str,
 
 
 def _load(p: Path) -> dict[str, Any]:
-    return decode_nonfinite(json.loads(p.read_text()))
+    try:
+        data = json.loads(p.read_text())
+    except json.JSONDecodeError as e:
+        raise ValueError(f"path: {p} is not a readable data file ({e}); regenerate it with `make data`") from None
+    if not isinstance(data, dict):
+        raise ValueError(f"path: {p} holds a JSON {type(data).__name__}, not a data file (an object)")
+    return decode_nonfinite(data)
 
 
 def _iter_records(paths: Iterable[Path]):  # pragma: no cover - helper for the command line

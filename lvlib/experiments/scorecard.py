@@ -933,9 +933,16 @@ def scorecard(data: Mapping[str, Any]) -> tuple[Row, ...]:
     ------
     TypeError
         If ``data`` is not a mapping.
+    ValueError
+        If ``data`` lacks an entry :func:`load_data` provides (a required data file, ``"robust"`` or
+        ``"control"``): the rows would read "not measured" for data that exist.
     """
     if not isinstance(data, Mapping):
         raise TypeError(f"data must be a mapping from load_data(), got {type(data).__name__}")
+    need = [k for k in DATA_FILES if k not in _OPTIONAL] + ["flight", "campaign", "robust", "control"]
+    missing = [k for k in need if k not in data]
+    if missing:
+        raise ValueError(f"data: missing {missing}; read it with load_data() (a modified copy keeps every key)")
     return tuple(fn(data) for _, fn in _RULES)
 
 

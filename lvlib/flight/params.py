@@ -51,6 +51,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from lvlib.control import params as cp
+from lvlib.control.checks import check_real
 from lvlib.models.rigid6 import Perturbation6
 from lvlib.models.scenario import Scenario, check_scenario
 
@@ -58,16 +59,6 @@ __all__ = ["Actuator", "ACTUATOR", "Sensor", "SENSOR", "Criteria", "CRITERIA", "
            "N_PARAMS", "PARAM_UNITS", "check_param_matrix"]
 
 _DEG = math.pi / 180.0
-
-
-def _real(v: object, name: str, positive: bool = False, nonneg: bool = False) -> float:
-    if isinstance(v, bool) or not isinstance(v, numbers.Real):
-        raise TypeError(f"{name} must be a real number, got {type(v).__name__}")
-    x = float(v)
-    if not math.isfinite(x) or (positive and x <= 0) or (nonneg and x < 0):
-        need = " and > 0" if positive else (" and >= 0" if nonneg else "")
-        raise ValueError(f"{name} must be finite{need}, got {v!r}")
-    return x
 
 
 @dataclass(frozen=True)
@@ -111,7 +102,7 @@ class Actuator:
 
     def __post_init__(self) -> None:
         for f in ("omega", "zeta", "delta_max", "rate_max"):
-            object.__setattr__(self, f, _real(getattr(self, f), f"Actuator: {f}", positive=True))
+            object.__setattr__(self, f, check_real(getattr(self, f), f"Actuator: {f}", lo=0.0, lo_open=True))
 
 
 ACTUATOR = Actuator()
@@ -125,7 +116,8 @@ class Sensor:
     ----------
     station : float
         Station of the inertial measurement unit [m] forward of the nozzle exit plane (where the
-        modal slopes of the bending modes apply).
+        modal slopes of the bending modes apply), >= 0; a flight simulator also requires it to lie on
+        its vehicle (at most the layout's length).
     bias_pitch, bias_yaw : float
         Constant measurement biases about the body y and z axes [rad] (nominal 0).
     provenance : str
@@ -136,7 +128,7 @@ class Sensor:
     TypeError
         A field that is not a real number.
     ValueError
-        A field that is not finite.
+        A field that is not finite, or a station aft of the nozzle exit plane (< 0).
     """
 
     station: float = 35.0
@@ -148,8 +140,9 @@ class Sensor:
         "(not in eq. 2.22 / eq. 4.5, no noise channel in the H-infinity weights)"), compare=False)
 
     def __post_init__(self) -> None:
-        for f in ("station", "bias_pitch", "bias_yaw"):
-            object.__setattr__(self, f, _real(getattr(self, f), f"Sensor: {f}"))
+        object.__setattr__(self, "station", check_real(self.station, "Sensor: station", lo=0.0))
+        for f in ("bias_pitch", "bias_yaw"):
+            object.__setattr__(self, f, check_real(getattr(self, f), f"Sensor: {f}"))
 
 
 SENSOR = Sensor()
@@ -196,7 +189,7 @@ class Criteria:
     def __post_init__(self) -> None:
         for f in ("attitude_error_max", "settle_after_turn", "divergence", "qalpha_max", "actuator_use_max",
                   "bending_max"):
-            object.__setattr__(self, f, _real(getattr(self, f), f"Criteria: {f}", positive=True))
+            object.__setattr__(self, f, check_real(getattr(self, f), f"Criteria: {f}", lo=0.0, lo_open=True))
         if self.actuator_use_max > 1.0:
             raise ValueError(f"Criteria: actuator_use_max must be <= 1, got {self.actuator_use_max!r}")
         if self.divergence <= self.attitude_error_max:

@@ -7,6 +7,8 @@ with its reason and time, never dropped).  :func:`verdict` applies :class:`lvlib
 """
 from __future__ import annotations
 
+import math
+import numbers
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -108,7 +110,13 @@ def verdict(monitors: dict, delta_max: float, rate_max: float, criteria: Criteri
     TypeError
         If ``criteria`` is not a Criteria or ``monitors`` not a dict.
     ValueError
-        A monitor missing, or limits that are not finite and > 0.
+        A monitor missing, a ``fail_code`` that is not a code of :data:`FAILURES`, or limits that are
+        not finite and > 0.
+
+    Notes
+    -----
+    A monitor that is NaN (not measured, e.g. a flight that failed before the settled window) does not
+    meet its bound: its check reads ``ok = False``.
     """
     if not isinstance(criteria, Criteria):
         raise TypeError(f"criteria must be a lvlib.flight.Criteria, got {type(criteria).__name__}")
@@ -117,6 +125,10 @@ def verdict(monitors: dict, delta_max: float, rate_max: float, criteria: Criteri
     missing = set(MONITORS) - set(monitors)
     if missing:
         raise ValueError(f"monitors: missing {sorted(missing)}")
+    code = monitors["fail_code"]
+    if not (isinstance(code, (numbers.Real, np.floating, np.integer)) and not isinstance(code, bool)
+            and math.isfinite(code) and float(code) in FAILURES):
+        raise ValueError(f"monitors: fail_code must be one of the codes {sorted(FAILURES)} of FAILURES, got {code!r}")
     for n, v in (("delta_max", delta_max), ("rate_max", rate_max)):
         if not (np.isfinite(v) and v > 0):
             raise ValueError(f"{n} must be finite and > 0, got {v!r}")

@@ -46,7 +46,7 @@ from pathlib import Path
 import numpy as np
 
 from lvlib.flight.controller import FlightController
-from lvlib.flight.params import CRITERIA, N_PARAMS, PARAM_NAMES, Criteria, FlightParams, check_param_matrix
+from lvlib.flight.params import CRITERIA, N_PARAMS, PARAM_NAMES, SENSOR, Criteria, FlightParams, check_param_matrix
 from lvlib.flight.plan import CommandPlan
 from lvlib.flight.result import MONITORS, OUTPUTS, BatchFlights, Flight6, verdict
 from lvlib.models.backend import CASADI
@@ -511,6 +511,14 @@ class FlightSimulator:
         if params is None:
             params = FlightParams.nominal(self.model.scenario)
         if isinstance(params, FlightParams):
+            st = params.sensor.station
+            if st > self.model.layout.length:
+                raise ValueError(f"params: sensor station {st!r} m lies beyond the vehicle (length "
+                                 f"{self.model.layout.length:g} m)")
+            if st != SENSOR.station:
+                raise ValueError(f"params: sensor station {st!r} m: the bending modes' slopes are those at "
+                                 f"{SENSOR.station:g} m (lvlib.models.rigid6.default_modes); another station is not "
+                                 "modelled per flight")
             params = params.vector()
         return check_param_matrix(params, "params")
 

@@ -191,9 +191,10 @@ class VehicleLayout:
     propellant : float
         Propellant loaded at lift-off [kg] (split over the tanks by ``share``).
     gimbal_station : float
-        Station of the thrust-vector gimbal [m].
+        Station of the thrust-vector gimbal [m] (finite; a member of the calibration family of
+        :func:`calibrate_layout` may place it aft of the nozzle exit, so it is not bounded by the vehicle).
     cp_station : float
-        Station of the aerodynamic centre of pressure [m].
+        Station of the aerodynamic centre of pressure [m] (finite; a model point, not bounded either).
     inertia_scale : float
         Factor applied to the transverse moments of inertia about the centre of gravity (> 0;
         1 = the layout's own); see the module docstring (the compact inertia).
@@ -208,7 +209,7 @@ class VehicleLayout:
         If ``bodies`` or ``tanks`` hold other types.
     ValueError
         Empty bodies or tanks, shares that do not sum to 1, propellant that does not fit a tank,
-        non-finite or non-positive values.
+        non-finite or non-positive values, a body's or a tank's end outside ``[0, length]``.
     """
 
     bodies: tuple[Body, ...]
@@ -238,7 +239,14 @@ class VehicleLayout:
         _finite(self.gimbal_station, "VehicleLayout: gimbal_station")
         _finite(self.cp_station, "VehicleLayout: cp_station")
         _finite(self.inertia_scale, "VehicleLayout: inertia_scale", positive=True)
-        _finite(self.length, "VehicleLayout: length", positive=True)
+        L = _finite(self.length, "VehicleLayout: length", positive=True)
+        # stations run from the nozzle exit plane (0) to the nose tip (length): every part lies on the vehicle
+        where = [(f"body {b.name!r}", x) for b in self.bodies for x in (b.x_aft, b.x_fwd)]
+        where += [(f"tank {k.name!r}", x) for k in self.tanks for x in (k.x_aft, k.x_fwd)]
+        for what, x in where:
+            if not 0.0 <= x <= L:
+                raise ValueError(f"VehicleLayout: {what} at station {x!r} m lies off the vehicle: stations run from "
+                                 f"the nozzle exit plane (0) to the nose tip (length = {L:g} m)")
 
     @property
     def dry_mass(self) -> float:

@@ -22,7 +22,7 @@ import control
 import numpy as np
 
 from lvlib.control import params as cp
-from lvlib.control.checks import check_frequencies, check_int, check_lti, check_seed
+from lvlib.control.checks import check_frequencies, check_int, check_lti, check_real, check_seed
 from lvlib.control.lti import abcd
 from lvlib.control.margins import LoopMargins, loop_gain, loop_margins
 from lvlib.control.plant import P_K, P_MU_ALPHA, P_MU_C
@@ -86,7 +86,10 @@ def controller_at(controller: Controller, t: float) -> control.StateSpace:
     controller : PolytopicController or control.StateSpace
         Schedule or fixed controller.
     t : float
-        Flight time [s].
+        Flight time [s], finite.  Outside the vertex times a schedule holds its nearest vertex
+        (eq. 4.38 with clamped coordinates, :meth:`PolytopicController.weights`): the schedule of
+        Chapter 4c holds its 120 s vertex to burnout at 125 s.  It has no end of validity of its own:
+        a time after the flight (``t = 500``) returns the last vertex controller.
 
     Returns
     -------
@@ -96,8 +99,11 @@ def controller_at(controller: Controller, t: float) -> control.StateSpace:
     Raises
     ------
     TypeError
-        If ``controller`` has the wrong type.
+        If ``controller`` has the wrong type or ``t`` is not a real number.
+    ValueError
+        If ``t`` is not finite.
     """
+    t = check_real(t, "t")
     c = check_controller(controller)
     return c.at(t) if isinstance(c, PolytopicController) else c
 

@@ -374,6 +374,8 @@ def controller_distance(Ka: control.StateSpace, Kb: control.StateSpace, omega: o
         Controllers that are not 1x2 or bad frequencies.
     """
     w = check_frequencies(omega, positive=True)
+    if w.size == 0:
+        raise ValueError("omega: at least one frequency is needed, got none")
     out = []
     for name, K in (("Ka", Ka), ("Kb", Kb)):
         check_lti(K, name)
