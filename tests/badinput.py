@@ -49,7 +49,7 @@ def run(case: Bad) -> None:
 
     import pytest
 
-    with pytest.raises(case.exc) as info:
+    with pytest.raises(case.exc, match=case.match) as info:
         case.call()
     msg = str(info.value)
     assert re.search(case.match, msg), f"{case.target}: message {msg!r} does not match {case.match!r}"

@@ -141,7 +141,7 @@ def test_bad_input(case):
 
 def test_step_methods_document_that_they_do_not_check():
     # the inner-loop methods are unchecked by design (documented); a wrong work vector fails in numpy
-    with pytest.raises((ValueError, IndexError)):
+    with pytest.raises((ValueError, IndexError), match="out of bounds|shape|broadcast"):
         DS.step(0, np.zeros(3), 0.0, 0.0)
     assert KD.dt == 0.01
 

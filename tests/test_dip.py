@@ -57,16 +57,16 @@ def test_dip_grid_contains_the_nodes(sc1):
 
 @pytest.mark.parametrize("n", [3, 0, -2, 4.5, True, "5"])
 def test_dip_rejects_bad_node_counts(sc1, n):
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"n_nodes must be"):
         solve_dip(sc1, n)
 
 
 def test_dip_rejects_bad_input(sc1):
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"DIPOptions: step must be positive and finite"):
         DIPOptions(step=0.0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"DIPOptions: step must be positive and finite"):
         DIPOptions(step=float("nan"))
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"guess must be two arrays of length 5"):
         solve_dip(sc1, 5, guess=(np.zeros(4), np.zeros(5)))
 
 

@@ -51,7 +51,7 @@ def test_euler_kinematics_consistent_with_dcm(seed):
 
 
 def test_euler_singularity_raises():
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"theta: Euler kinematics \(eq\. 2\.7\) are singular at \|theta\| ="):
         euler_rates(0.0, np.pi / 2, 0.0, 0.1, 0.1, 0.1)
 
 
@@ -88,7 +88,7 @@ def test_guidance_inversion_round_trip():
     th2, ps2 = guidance_from_acceleration(fl.accel, fl.f_x, fl.mass, sc.mission.g)
     np.testing.assert_allclose(th2, th, atol=1e-12)
     np.testing.assert_allclose(ps2, ps, atol=1e-12)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"accel: X'' \+ g must be positive \(eq\. 3\.23\)"):
         guidance_from_acceleration(np.array([[-20.0, 0.0, 0.0]]), fl.f_x[:1], fl.mass[:1], sc.mission.g)
 
 

@@ -34,11 +34,14 @@ def test_transfer_function_matches_state_space():
                                P.mu_c / (-(w ** 2) - P.mu_alpha), rtol=1e-12)
 
 
-@pytest.mark.parametrize("kw", [dict(zeta=(0.01, -0.01, 0.01)), dict(zeta_act=0.0),
-                                dict(mu_alpha=-1.0), dict(omega=(30.0, 0.0, 1.0)),
-                                dict(K=(1.0, 2.0)), dict(mu_c=float("nan"))])
-def test_bad_plant_params(kw):
-    with pytest.raises(ValueError):
+@pytest.mark.parametrize("kw, message", [(dict(zeta=(0.01, -0.01, 0.01)), "damping ratios must be > 0"),
+                                         (dict(zeta_act=0.0), "damping ratios must be > 0"),
+                                         (dict(mu_alpha=-1.0), "mu_alpha must be > 0"),
+                                         (dict(omega=(30.0, 0.0, 1.0)), "natural frequencies must be > 0"),
+                                         (dict(K=(1.0, 2.0)), r"K must have 3 entries \(three bending modes\)"),
+                                         (dict(mu_c=float("nan")), "mu_c must be finite")])
+def test_bad_plant_params(kw, message):
+    with pytest.raises(ValueError, match=message):
         P.replace(**kw)
 
 
@@ -52,10 +55,12 @@ def test_perturbed_params_and_box():
     assert q.zeta[2] == pytest.approx(0.7 * P.zeta[2])
     assert q.mu_c == pytest.approx(1.05 * P.mu_c)
     assert q.omega_act == P.omega_act
-    for bad in (np.full(11, 1.01), np.zeros(10), np.full(11, np.nan)):
-        with pytest.raises(ValueError):
+    for bad, message in ((np.full(11, 1.01), "sample outside the uncertainty box"),
+                         (np.zeros(10), r"delta must be one sample of shape \(11,\)"),
+                         (np.full(11, np.nan), "delta must be finite")):
+        with pytest.raises(ValueError, match=message):
             un.perturbed_params(P, bad)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"sample outside the uncertainty box: max \|delta\| = 1\.5 > 1"):
         un.check_delta(np.full((3, 11), -1.5))
 
 
@@ -66,7 +71,7 @@ def test_sampling_seeded():
     v = un.sample_vertices()
     assert v.shape == (2048, 11) and np.all(np.abs(v) == 1)
     assert len({tuple(r) for r in v}) == 2048
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"random vertices need an explicit seed"):
         un.sample_vertices(5)
 
 
@@ -100,11 +105,11 @@ def test_one_builder_single_is_batch_of_one():
                     np.testing.assert_array_equal(M1, M2)
             g = fp.plant_freqresp_batch(vals, w, (q.omega_act, q.zeta_act) if act else None, flex)
             np.testing.assert_array_equal(g[1], fp.freqresp(q, w, actuator=act, flexible=flex))
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"values must have shape \(N, 11\)"):
         fp.plant_matrices_batch(vals[:, :10], None)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"actuator must be \(omega_act > 0, zeta_act > 0\)"):
         fp.plant_matrices_batch(vals, (30.0, 0.0))
-    with pytest.raises(TypeError):
+    with pytest.raises(TypeError, match=r"params must be a PlantParams"):
         fp.pitch_plant(fp.param_vector(P))
 
 

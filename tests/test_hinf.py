@@ -271,7 +271,7 @@ def test_unstabilizable_rejected():
     B = np.array(P.B)
     B[:, 2] = 0.0                       # u reaches nothing: the rigid body cannot be stabilized
     D = np.array(P.D)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"\(A1\) \(A, B2\) is not stabilizable \(mode 1\.794\+0j\)"):
         check_hinf_assumptions(control.ss(P.A, B, P.C, D), 2, 1)
 
 
@@ -282,7 +282,7 @@ def test_bad_partition_and_non_siso():
     with pytest.raises(ValueError, match="SISO"):
         generalized_plant(control.ss(np.eye(2) * -1, np.eye(2), np.eye(2), np.zeros((2, 2))),
                           weight_set_1())
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"order must be an integer in \[1, 2\]"):
         reduce_controller(control.ss(-np.eye(2), np.ones((2, 1)), np.ones((1, 2)), 0), 3)
 
 

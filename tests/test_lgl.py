@@ -65,11 +65,11 @@ def test_time_scaling_and_bad_input():
     t = time_nodes(6, 10.0, 125.0)
     assert t[0] == 10.0 and t[-1] == 125.0
     for bad in (0, -1, 2.5, True):
-        with pytest.raises(ValueError):
+        with pytest.raises(ValueError, match=r"order: the LGL order must be"):
             lgl(bad)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"t0, tf: need finite t0 < tf"):
         time_nodes(6, 5.0, 5.0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"x: the nodes must be distinct"):
         barycentric_weights([0.0, 1.0, 1.0])
 
 

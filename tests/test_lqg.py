@@ -101,5 +101,5 @@ def test_split_2dof():
     s = 1j * np.logspace(-2, 2, 20)
     np.testing.assert_allclose(Kr(s).ravel(), K[0, 0](s).ravel(), rtol=1e-12)
     np.testing.assert_allclose(Ky(s).ravel(), K[0, 1](s).ravel(), rtol=1e-12)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"K must be 1x2 \(inputs r, y\)"):
         split_2dof(Ky)

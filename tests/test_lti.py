@@ -69,7 +69,7 @@ def test_controller_matrices_split():
         lti.controller_matrices(control.ss([[-1.0]], [[1.0, 1.0, 1.0]], [[1.0]], [[0.0, 0.0, 0.0]]))
     with pytest.raises(ValueError, match="one output"):
         lti.controller_matrices(control.ss([[-1.0]], [[1.0]], [[1.0], [1.0]], [[0.0], [0.0]]))
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"K must be 1x2 \(inputs r, y\)"):
         lti.split_2dof(control.ss([[-1.0]], [[2.0]], [[3.0]], [[4.0]]))
 
 
@@ -80,7 +80,7 @@ def test_abcd_and_freqresp():
     np.testing.assert_allclose(lti.siso_freqresp(W, S.imag), np.ravel(W(S)), rtol=1e-12)
     A0, B0, C0, D0 = lti.abcd(control.ss([], [], [], [[2.0]]))
     assert A0.shape == (0, 0) and B0.shape == (0, 1) and C0.shape == (1, 0)
-    with pytest.raises(TypeError):
+    with pytest.raises(TypeError, match=r"sys must be a control\.StateSpace or TransferFunction"):
         lti.abcd(np.eye(2))
     with pytest.raises(ValueError, match="SISO"):
         lti.siso_freqresp(K, S.imag)
@@ -115,5 +115,5 @@ def test_append_output_weights_is_series_connection():
     w2 = control.ss(W2, inputs="w", outputs="z2", name="W2")
     ref = control.interconnect([base, w1, w2], inplist=["w"], outlist=["z1", "z2"])
     np.testing.assert_allclose(control.ss(Aa, Ba, Cz, Dz)(S), ref(S), rtol=1e-10, atol=1e-12)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"1 signals but 2 weights"):
         lti.append_output_weights(A, B, [(np.zeros((1, 2)), np.ones((1, 1)))], [W1, W2])

@@ -67,5 +67,5 @@ def test_ss_freqresp_modal_and_solve_agree():
 
 
 def test_bad_input():
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"L must be a SISO loop gain"):
         mg.loop_margins(control.ss(-np.eye(2), np.eye(2), np.eye(2), np.zeros((2, 2))))

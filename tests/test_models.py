@@ -33,7 +33,7 @@ def test_mach_outside_table_raises(bad):
 
 
 def test_aero_table_validation():
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"AeroTable: mach must start at 0 and increase strictly"):
         AeroTable(mach=(0.0, 2.0, 1.0), cd=(0.3, 0.3, 0.3), cn_alpha=(2, 2, 2))
 
 
@@ -63,13 +63,13 @@ def test_mass_is_integral_of_mass_flow():
 def test_bad_vehicle_and_mission_raise():
     with pytest.raises(ValueError, match="m0"):
         Vehicle(m0=-1.0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"Vehicle: sea-level thrust does not exceed the lift-off weight"):
         Vehicle(t_vac=1.0e6)  # cannot lift off
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"Mission: need 0 < t_vertical < t_f"):
         Mission(t_vertical=130.0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"ThrottleBucket: level must be in \(0, 1\]"):
         ThrottleBucket(level=0.0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"WindProfile: parameters must be finite"):
         WindProfile(peak_y=np.nan)
 
 
@@ -81,7 +81,7 @@ def test_wind_cases_axes():
     assert v3[1] != 0 and v3[2] == 0          # cross: Y
     assert v4[1] != 0 and v4[2] != 0
     assert np.all(v2[0] == 0) and v4[0] == 0  # never vertical
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"case: wind case must be 1, 2, 3 or 4"):
         wind_case(5)
 
 

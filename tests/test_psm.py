@@ -87,22 +87,22 @@ def test_psm_nodal_consistency_and_constraints(psm6, sc1):
 
 @pytest.mark.parametrize("n", [3, 1, 4.0, False])
 def test_psm_rejects_bad_node_counts(sc1, n):
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"n_nodes must be"):
         solve_psm(sc1, n)
 
 
 def test_psm_rejects_bad_input(sc1):
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"PSMOptions: vdot_tol must be positive and finite"):
         PSMOptions(vdot_tol=0.0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"PSMOptions: unknown inversion 'acos'"):
         PSMOptions(inversion="acos")
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"PSMOptions: unknown interpolation 'spline'"):
         PSMOptions(interpolation="spline")
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"PSMOptions: asin_clip must lie in \(0, 1\)"):
         PSMOptions(inversion="asin", asin_clip=1.0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"guess must be a finite \(5, 3\) array of positions"):
         solve_psm(sc1, 5, guess=np.zeros((4, 3)))
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"R: need values at >= 2 nodes"):
         node_derivatives(np.zeros((1, 3)), 0.0, 1.0)
 
 

@@ -83,9 +83,9 @@ def test_node_count_is_the_number_of_nodes(sc1):
 def test_bad_input_raises(sc1):
     with pytest.raises(ValueError, match="n_nodes must be >= 5"):
         VMCProblem(sc1, 4)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"n_nodes must be an integer"):
         VMCProblem(sc1, 4.5)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"n_nodes must be an integer"):
         solve_vmc(sc1, True)
     r0, v0 = initial_state(sc1)
     with pytest.raises(ValueError, match="tf > t0"):
@@ -100,11 +100,11 @@ def test_bad_input_raises(sc1):
     object.__setattr__(bad, "peak_y", float("nan"))
     with pytest.raises(ValueError, match="wind"):
         VMCProblem(sc1.with_wind(bad), 6)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"VMCOptions: vdot_tol must be positive"):
         VMCOptions(vdot_tol=0.0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"VMCOptions: need finite v_bounds with lo < 1 < hi"):
         VMCOptions(v_bounds=(1.2, 3.0))
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"VMCOptions: asin_clip must lie in \(0, 1\)"):
         VMCOptions(asin_clip=1.0)
 
 
@@ -158,7 +158,7 @@ def test_sqp_solver_equality_inequality_and_infeasible():
     bad = NLP(z, z[0] ** 2 + z[1] ** 2, c_ineq=[z[0] - 2.0, -z[0] - 2.0])   # x >= 2 and x <= -2
     rb = bad.solve([0.0, 0.0], options=SQPOptions(maxiter=50))
     assert not rb.success and rb.violation > 1.0
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"NLP\.solve: z0 has 1 entries, expected 2"):
         nlp.solve([0.0])
 
 
@@ -173,5 +173,5 @@ def test_sqp_nonfinite_iterate_is_a_failure_not_the_start_point():
     assert "non-finite" in r.message and "not a solution" in r.message
     # what is returned is a point where the model is finite (the last such iterate), flagged as a failure
     assert 0.0 < float(r.z[0]) <= 1.0 and np.isfinite(r.f) and r.f == pytest.approx(np.log(r.z[0]))
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"SQPOptions: maxiter must be a positive integer"):
         SQPOptions(maxiter=0)

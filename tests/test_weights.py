@@ -124,23 +124,23 @@ def test_default_weight_sets_have_the_properties_the_text_states():
         assert np.abs(p) == pytest.approx([2.0, 2.0]) and -p[0].real / abs(p[0]) == pytest.approx(0.9)
 
 
-@pytest.mark.parametrize("call", [
-    lambda: performance_weight_1(-3, 0.8, 0.5),
-    lambda: performance_weight_1(3, 0.0, 0.5),
-    lambda: performance_weight_1(3, 0.8, 0.0),          # pure integrator
-    lambda: performance_weight_1(3, np.nan, 0.5),
-    lambda: control_weight(10, 25, 0.01, 0),
-    lambda: control_weight(10, 25, 0.01, 1.5),
-    lambda: control_weight(10, -25, 0.01, 3),
-    lambda: control_weight(10, 25, 0.01, 3, reading="inverse"),
-    lambda: performance_weight_2((1, 1), (1, -1)),        # unstable pole
-    lambda: performance_weight_2((1, 1, 1), (1, 1)),      # improper
-    lambda: model_reference(0.0, 2.0),
-    lambda: model_reference(0.9, -2.0),
-    lambda: check_weight(control.tf([1], [1, 0]), "W"),   # integrator
-    lambda: check_weight(control.tf([1], [1, 1]), "W_u", biproper=True),
-    lambda: check_weight(control.tf([[[1]], [[1]]], [[[1, 1]], [[1, 2]]]), "W"),
+@pytest.mark.parametrize("call, message", [
+    (lambda: performance_weight_1(-3, 0.8, 0.5), "M_S must be finite and > 0"),
+    (lambda: performance_weight_1(3, 0.0, 0.5), "omega_b must be finite and > 0"),
+    (lambda: performance_weight_1(3, 0.8, 0.0), "eps_S must be finite and > 0"),  # pure integrator
+    (lambda: performance_weight_1(3, np.nan, 0.5), "omega_b must be finite and > 0"),
+    (lambda: control_weight(10, 25, 0.01, 0), "k must be a positive integer"),
+    (lambda: control_weight(10, 25, 0.01, 1.5), "k must be a positive integer"),
+    (lambda: control_weight(10, -25, 0.01, 3), "omega_u must be finite and > 0"),
+    (lambda: control_weight(10, 25, 0.01, 3, reading="inverse"), "reading must be one of"),
+    (lambda: performance_weight_2((1, 1), (1, -1)), "W_p2 has a pole at 1: weights must be strictly"),  # unstable pole
+    (lambda: performance_weight_2((1, 1, 1), (1, 1)), "W_p2 is improper"),
+    (lambda: model_reference(0.0, 2.0), "zeta must be finite and > 0"),
+    (lambda: model_reference(0.9, -2.0), "omega_n must be finite and > 0"),
+    (lambda: check_weight(control.tf([1], [1, 0]), "W"), "W has a pole at 0"),  # integrator
+    (lambda: check_weight(control.tf([1], [1, 1]), "W_u", biproper=True), "W_u must be biproper"),
+    (lambda: check_weight(control.tf([[[1]], [[1]]], [[[1, 1]], [[1, 2]]]), "W"), "W must be SISO"),
 ])
-def test_bad_input_raises(call):
-    with pytest.raises(ValueError):
+def test_bad_input_raises(call, message):
+    with pytest.raises(ValueError, match=message):
         call()
