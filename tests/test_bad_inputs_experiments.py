@@ -11,6 +11,7 @@ import pytest
 from badinput import Bad, run
 
 import lvlib.scheduling as ls
+from lvlib.experiments import ensemble as en
 from lvlib.experiments import scheduling_study as ss
 from lvlib.models.dynamics import evaluate3
 from lvlib.models.rigid6 import Rigid6Model
@@ -49,12 +50,27 @@ SCHEDULING_STUDY_CASES = [
         "rel_step"),
 ]
 
+E = "lvlib.experiments.ensemble."
+#: the ensemble tools the chapters import by module path (lvlib.experiments.ensemble)
+ENSEMBLE_CASES = [
+    Bad(E + "clopper_pearson", lambda: en.clopper_pearson(5, 3), r"need n >= 1 and 0 <= k <= n, got k=5, n=3"),
+    Bad(E + "clopper_pearson", lambda: en.clopper_pearson(1, 3, 1.5), r"confidence must be in \(0, 1\)",
+        label="confidence"),
+    Bad(E + "landings", lambda: en.landings([]), "the ensemble is empty"),
+    Bad(E + "landings", lambda: en.landings([1.0, 2.0], tol=-1), "tol must be positive and finite", label="tol"),
+    Bad(E + "landings", lambda: en.landings([1.0, 2.0], seeds=[1]), "1 seeds for 2 values", label="seeds"),
+    Bad(E + "perturbed_runs", lambda: en.perturbed_runs(3, [1, 2]), "fn must be callable", TypeError),
+    Bad(E + "perturbed_runs", lambda: en.perturbed_runs(lambda: 1, [1], size=-1.0), r"size must be in \(0, 1e-6\]",
+        label="size"),
+]
+
 NO_INPUT = {
     **{S + n: "takes no arguments" for n in ("scenario", "case4_trajectory", "case4_flight", "design_weights")},
     S + "Linearization": "result record built by the harness, not user input",
 }
 
 
-@pytest.mark.parametrize("case", SCHEDULING_STUDY_CASES, ids=[c.id for c in SCHEDULING_STUDY_CASES])
+@pytest.mark.parametrize("case", SCHEDULING_STUDY_CASES + ENSEMBLE_CASES,
+                         ids=[c.id for c in SCHEDULING_STUDY_CASES + ENSEMBLE_CASES])
 def test_bad_input(case):
     run(case)

@@ -1,10 +1,13 @@
 """Every public callable has at least one bad-input case, so no function arrives without one.
 
-The public callables are those of the facade (``lvlib.__all__``) and of each subpackage's ``__all__``
-(for :mod:`lvlib.experiments`, of each module it lists).  A case may also target a helper a package does
-not re-export, if its module lists it in ``__all__`` (imported by module path).  Cases live in
-``tests/test_bad_inputs_*.py`` (lists named ``CASES`` or ``*_CASES`` of :class:`badinput.Bad`).  A callable
-that takes no input a user could get wrong is listed in ``NO_INPUT`` (here or in the case module) with the reason.
+The public callables are those of the facade (``lvlib.__all__``), of each subpackage's ``__all__``
+(for :mod:`lvlib.experiments`, of each module it lists), and every lvlib callable the book's chapters and
+the generating scripts import by module path (``from lvlib.models.rigid6 import Rigid6Model``): what a
+reader of the book is shown how to call is public, whether or not a package re-exports it.  A case may also
+target a helper a package does not re-export, if its module lists it in ``__all__`` (imported by module
+path).  Cases live in ``tests/test_bad_inputs_*.py`` (lists named ``CASES`` or ``*_CASES`` of
+:class:`badinput.Bad`).  A callable that takes no input a user could get wrong is listed in ``NO_INPUT``
+(here or in the case module) with the reason.
 """
 from __future__ import annotations
 
@@ -25,6 +28,9 @@ NO_INPUT: dict[str, str] = {
     "lvlib.util.threads.single_thread_blas": "takes no arguments",
     "lvlib.experiments.provenance.arithmetic": "takes no arguments",
     "lvlib.experiments.provenance.inputs_read": "takes no arguments",
+    "lvlib.util.jitter.active": "takes no arguments",
+    "lvlib.models.rigid6.default_modes": "takes no arguments",
+    "lvlib.experiments.ensemble.Landings": "result record built by landings(), not user input",
     **{f"lvlib.experiments.provenance.{n}": "any object is valid input: what is not a non-finite float (or its "
        "string) passes through unchanged" for n in ("encode_nonfinite", "decode_nonfinite")},
     **{f"lvlib.models.{n}": "result record built by the library, not user input" for n in (
@@ -62,6 +68,49 @@ def public_callables() -> dict[str, object]:
     return out
 
 
+ROOT = HERE.parent
+
+
+def _sources():
+    """(name, code) of every generating script and of the code cells of every chapter."""
+    import json
+
+    for p in sorted((ROOT / "scripts").glob("*.py")):
+        yield p.name, p.read_text()
+    for p in sorted((ROOT / "book").glob("*.ipynb")):
+        cells = json.loads(p.read_text())["cells"]
+        code = "\n".join("".join(c["source"]) for c in cells if c["cell_type"] == "code")
+        yield p.name, "\n".join(ln for ln in code.splitlines() if not ln.lstrip().startswith(("%", "!")))
+
+
+def direct_imports() -> dict[str, object]:
+    """lvlib callables the chapters and scripts import by module path (``from lvlib.a.b import f``)."""
+    import ast
+
+    out: dict[str, object] = {}
+    for _, code in _sources():
+        for node in ast.walk(ast.parse(code)):
+            if not (isinstance(node, ast.ImportFrom) and node.level == 0 and (node.module or "").startswith("lvlib")):
+                continue
+            mod = importlib.import_module(node.module)
+            for a in node.names:
+                o = getattr(mod, a.name, None)
+                if o is None or inspect.ismodule(o) or not callable(o) or isinstance(o, type(lvlib)):
+                    continue
+                if not getattr(o, "__module__", "").startswith("lvlib"):
+                    continue
+                if inspect.isclass(o) and issubclass(o, BaseException):
+                    continue
+                out.setdefault(f"{o.__module__}.{o.__qualname__}", o)
+    return out
+
+
+def test_book_and_scripts_import_what_the_meta_test_covers():
+    """The chapters and scripts do import around the packages' ``__all__`` (so the extension matters)."""
+    extra = set(direct_imports()) - set(public_callables())
+    assert "lvlib.models.rigid6.Rigid6Model" in extra and "lvlib.models.mass_properties.mass_properties" in extra
+
+
 def _case_modules():
     for path in sorted(HERE.glob("test_bad_inputs_*.py")):
         if path.name == Path(__file__).name:
@@ -92,7 +141,7 @@ def no_input() -> dict[str, str]:
 
 def test_every_public_callable_has_a_bad_input_case():
     covered = {c.target for c in all_cases()}
-    missing = sorted(set(public_callables()) - covered - set(no_input()))
+    missing = sorted((set(public_callables()) | set(direct_imports())) - covered - set(no_input()))
     assert not missing, f"{len(missing)} public callables without a bad-input case:\n" + "\n".join(missing)
 
 
@@ -113,6 +162,6 @@ def module_api(target: str) -> bool:
 
 
 def test_cases_name_existing_public_callables():
-    public = public_callables()
+    public = {**public_callables(), **direct_imports()}
     stray = sorted(t for t in {c.target for c in all_cases()} - set(public) if not module_api(t))
     assert not stray, f"cases for names that are neither public callables nor in their module's __all__: {stray}"

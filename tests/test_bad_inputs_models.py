@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from badinput import Bad, run
 
-from lvlib.models import aerodynamics, backend, dynamics, frames, propulsion, scenario, wind
+from lvlib.models import aerodynamics, backend, dynamics, frames, mass_properties, propulsion, rigid6, scenario, wind
 from lvlib.models.atmosphere import atmosphere  # (lvlib.models.atmosphere is also the function's name)
 
 SC = scenario.default_scenario(1)
@@ -19,6 +19,19 @@ NAN3 = np.array([np.nan, 0.0, 0.0])
 
 M = "lvlib.models."
 CASES = [
+    # mass layout and the 6-DOF model (imported by module path in the chapters)
+    Bad(M + "mass_properties.default_layout", lambda: mass_properties.default_layout(calibrated="yes"), "calibrated",
+        TypeError),
+    Bad(M + "mass_properties.mass_properties", lambda: mass_properties.mass_properties("x", SC.vehicle, 0.0),
+        "layout must be a VehicleLayout", TypeError),
+    Bad(M + "mass_properties.mass_properties",
+        lambda: mass_properties.mass_properties(mass_properties.default_layout(), SC.vehicle, np.nan),
+        "t must be finite", label="t nan"),
+    Bad(M + "mass_properties.calibrate_layout", lambda: mass_properties.calibrate_layout("x", SC, None),
+        "layout must be a VehicleLayout", TypeError),
+    Bad(M + "rigid6.Rigid6Model", lambda: rigid6.Rigid6Model("sc"), "scenario: expected a", TypeError),
+    Bad(M + "rigid6.Rigid6Model", lambda: rigid6.Rigid6Model(SC, modes="m"), "modes must be a ModalData", TypeError,
+        label="modes"),
     # aerodynamics
     Bad(M + "aerodynamics.AeroTable", lambda: aerodynamics.AeroTable(mach=(0.0, 2.0, 1.0), cd=(0.3,) * 3,
                                                                      cn_alpha=(2.0,) * 3), "mach"),

@@ -26,6 +26,9 @@ FL = evaluate3(
 T = "lvlib.trajectory."
 E = "lvlib.experiments.vmc_study."
 CASES = [
+    # LGL nodes, weights and differentiation matrix at once (imported by module path in the chapters)
+    Bad(T + "lgl.lgl", lambda: lgl.lgl(0), "order: the LGL order must be >= 1"),
+    Bad(T + "lgl.lgl", lambda: lgl.lgl(2.5), "order: the LGL order must be an integer", label="float"),
     # boundary
     Bad(T + "boundary.Boundary", lambda: boundary.Boundary(20.0, 20.0, BC.r0, BC.v0, BC.rf, BC.vf), r"\btf\b"),
     Bad(T + "boundary.Boundary", lambda: boundary.Boundary(10.0, 125.0, BC.r0, np.zeros(3), BC.rf, BC.vf), "velocity",
