@@ -154,6 +154,10 @@ CASES = [
     Bad("lvlib.experiments.table42.comparison_designs", lambda: table42.comparison_designs("nominal"), "params",
         TypeError),
     Bad("lvlib.experiments.table42.sampled_worst", lambda: table42.sampled_worst(P, K, n=-1), r"\bn\b"),
+    Bad("lvlib.experiments.table42.sampled_worst", lambda: table42.sampled_worst(P, K, n=0),
+        r"n must be an integer in \[1, inf\]", label="no sample"),
+    Bad(C + "weights.performance_weight_1", lambda: weights.performance_weight_1(0.5, 0.8, 0.1), "M_S must be >= 1",
+        label="M_S < 1"),
     Bad("lvlib.experiments.table42.worst_of_samples", lambda: table42.worst_of_samples(P, K, n=-1), r"\bn\b"),
     Bad("lvlib.experiments.table42.mu_summary", lambda: table42.mu_summary(P, K0), "controller"),
 ]

@@ -185,3 +185,17 @@ def test_provenance_table_complete():
     for n in ("mu_alpha", "mu_c", "K1", "omega1", "zeta1", "omega_act", "zeta_act", "dK"):
         assert n in names
     assert all(len(r) == 4 and r[3] for r in cp.PROVENANCE)
+
+
+def test_half_width_of_one_or_more_is_a_sign_uncertainty():
+    """Documented: K and mu_c may reach 1 or more (the factor 1 + r delta changes sign in the box); the
+    aerodynamic gain, frequencies and dampings may not."""
+    from lvlib.control.params import UncertaintyRanges
+
+    r = UncertaintyRanges(K=1.5)
+    d = np.zeros(11)
+    d[fp.PARAM_NAMES.index("K1")] = -1.0
+    assert un.perturbed_params(P, d, r).K[0] == pytest.approx(-0.5 * P.K[0])
+    for name in ("mu_alpha", "omega", "zeta"):
+        with pytest.raises(ValueError, match=f"{name} must be < 1"):
+            UncertaintyRanges(**{name: 1.0})

@@ -57,6 +57,21 @@ def test_cross_check_and_disk_margin():
     assert dm.alpha == pytest.approx(2.0 / 3.0, rel=1e-3)  # 1/max|S - 1/2|, S = (s-1)/(s+1)
 
 
+def test_cross_check_counts_a_crossing_without_counterpart_as_infinite(monkeypatch):
+    """20/(s + 1)^3 is unstable in closed loop (critical gain 8 at sqrt(3) rad/s, gain crossover near 2.5 rad/s).
+    Both methods find those crossings; if python-control reports none, the mismatch must not read 0."""
+    L = control.tf([20.0], [1.0, 3.0, 3.0, 1.0])
+    m = mg.loop_margins(L)
+    assert not m.stable and m.critical_freqs[0] == pytest.approx(np.sqrt(3.0)) and len(m.crossover_pm_deg) == 1
+    cc = mg.cross_check(L, m)
+    assert cc.max_gain_mismatch_db < 1e-6 and cc.max_pm_mismatch_deg < 1e-6
+    none = tuple(np.array([]) for _ in range(6))
+    monkeypatch.setattr(mg.control, "stability_margins", lambda sys, returnall=False:
+                        none if returnall else (np.inf, np.inf, np.nan, np.nan, np.nan, np.nan))
+    cc = mg.cross_check(L, m)
+    assert cc.max_gain_mismatch_db == np.inf and cc.max_pm_mismatch_deg == np.inf
+
+
 def test_ss_freqresp_modal_and_solve_agree():
     rng = np.random.default_rng(0)
     A = rng.normal(size=(6, 6)) - 3 * np.eye(6)

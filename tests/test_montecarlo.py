@@ -70,7 +70,11 @@ def test_step_response_nominal_settles():
 def test_bad_samples():
     with pytest.raises(ValueError, match=r"sample outside the uncertainty box: max \|delta\| = 2 > 1"):
         mc.stability_map(P, D.controller, delta=np.full((2, 11), 2.0))
-    with pytest.raises(ValueError, match=r"n must be an integer in \[0, inf\]"):
+    with pytest.raises(ValueError, match=r"n must be an integer in \[1, inf\]"):
         mc.sample_margins(P, D.controller, n=-1)
+    with pytest.raises(ValueError, match=r"n must be an integer in \[1, inf\]"):
+        mc.sample_margins(P, D.controller, n=0)          # the worst of no sample does not exist
+    with pytest.raises(ValueError, match="delta: at least one sample"):
+        mc.sample_margins(P, D.controller, delta=np.zeros((0, 11)))
     with pytest.raises(TypeError, match="controller"):
         mc.stability_map(P, D, n=3)

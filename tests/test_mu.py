@@ -143,3 +143,16 @@ def test_worst_case_is_not_worse_than_any_vertex():
     assert wc.scale <= best_vertex * (1 + 1e-5)
     lam = un.closed_loop_eigvals(P, wc.delta[None], K, allow_outside=True)[0]
     assert np.min(np.abs(lam - 1j * wc.freq)) < 1e-5 * wc.freq   # a boundary point at j freq
+
+
+def test_zero_iterations_is_the_bound_at_the_starting_scaling():
+    """Documented: iters=0 optimizes nothing; the D-G bound at the starting scaling is still an upper bound,
+    no tighter than the optimized one, and above the AB13MD reference."""
+    M = mu.closed_loop_lft(LFT, D.controller)
+    w = np.array([20.0])
+    Z = ss_freqresp(M.A, M.B, M.C, M.D, w)[0]
+    ref = slycot.ab13md(Z, np.ones(14, dtype=np.int64), np.ones(14, dtype=np.int64))[0]
+    ub0 = mu.mu_upper(M, w, iters=0)[0]
+    ub = mu.mu_upper(M, w, iters=300)[0]
+    assert ub <= ub0 * (1 + 1e-9)
+    assert ub0 >= ref * (1 - 0.01)

@@ -144,3 +144,23 @@ def test_default_weight_sets_have_the_properties_the_text_states():
 def test_bad_input_raises(call, message):
     with pytest.raises(ValueError, match=message):
         call()
+
+
+@pytest.mark.parametrize("args, message", [((0.8, 0.8, 0.5), r"M_S must be >= 1 \(\|S\(j inf\)\| = 1"),
+                                           ((3.0, 0.8, 3.0), "eps_S must be < M_S"),
+                                           ((1.5, 0.8, 2.0), "eps_S must be < M_S")])
+def test_sensitivity_weight_bounds_must_be_achievable(args, message):
+    """eq. 4.29: a peak bound below 1 cannot be met by a strictly proper loop; eps_S >= M_S is not low-pass."""
+    with pytest.raises(ValueError, match=message):
+        performance_weight_1(*args)
+    from lvlib.control.weights import WeightParams1
+
+    with pytest.raises(ValueError, match=message):
+        WeightParams1(M_S=args[0], omega_b=args[1], eps_S=args[2])
+
+
+def test_crossover_frequency_of_a_gain_that_never_crosses_is_nan():
+    """Documented: NaN when |W| does not cross 1 in the interval (a constant below or above 1)."""
+    assert np.isnan(crossover_frequency(control.tf([0.5], [1.0])))
+    assert np.isnan(crossover_frequency(control.tf([2.0], [1.0])))
+    assert crossover_frequency(control.tf([2.0], [1.0, 1.0])) == pytest.approx(np.sqrt(3.0), rel=1e-6)

@@ -38,10 +38,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from lvlib.control import params as cp
-from lvlib.control.checks import check_real, check_seed
 from lvlib.flight.params import N_PARAMS, PARAM_NAMES, FlightParams, check_param_matrix
 from lvlib.models.scenario import Scenario, check_scenario
 from lvlib.models.wind import REFERENCE_PEAK
+from lvlib.util.checks import check_real, check_seed
 
 __all__ = ["LAWS", "DERIVED", "Dispersion", "DispersionSpec", "default_spec", "sample", "check_indices"]
 

@@ -45,10 +45,10 @@ import numpy as np
 
 from lvlib.campaign.batch import COLUMNS, TRACKING, FlightBatch, check_batch_output
 from lvlib.campaign.dispersions import DispersionSpec, sample
-from lvlib.control.checks import check_bool, check_int, check_real, check_seed
 from lvlib.flight.params import PARAM_NAMES
 from lvlib.flight.result import FAILURES, MONITORS, verdict
 from lvlib.flight.simulator import FlightSimulator
+from lvlib.util.checks import check_bool, check_int, check_real, check_seed
 from lvlib.util.threads import single_thread_blas
 
 __all__ = ["DEFAULT_BATCH_SIZE", "DEFAULT_CONNECT_TIMEOUT", "CampaignResult", "run_campaign", "load_campaign",

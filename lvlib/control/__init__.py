@@ -2,7 +2,7 @@
 
 Modules (lowest first):
 
-- :mod:`lvlib.control.checks`      argument checks of the public functions (the API boundary)
+- :mod:`lvlib.control.checks`      the check of python-control systems (generic checks: :mod:`lvlib.util.checks`)
 - :mod:`lvlib.control.params`      every assumed Chapter-4 value with its provenance
 - :mod:`lvlib.control.plant`       the flexible pitch plant (eq. 4.1-4.8): one builder of the plant
   matrices from parameter vectors, the state and parameter indices

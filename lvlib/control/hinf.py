@@ -40,9 +40,10 @@ import control
 import numpy as np
 import slycot
 
-from lvlib.control.checks import check_frequencies, check_int, check_lti
+from lvlib.control.checks import check_lti
 from lvlib.control.lti import abcd, append_output_weights, siso_freqresp, split_2dof
 from lvlib.control.weights import WeightSet, check_weight
+from lvlib.util.checks import check_frequencies, check_int
 from lvlib.util.jitter import perturb
 from lvlib.util.threads import single_thread_blas
 

@@ -33,8 +33,8 @@ import numpy as np
 from scipy.linalg import solve_continuous_are
 
 from lvlib.control import params as cp
-from lvlib.control.checks import check_matrix
 from lvlib.control.plant import X_THETA, X_THETA_DOT, PlantParams, plant_matrices
+from lvlib.util.checks import check_matrix
 
 __all__ = ["Design", "lqr_gain", "kalman_gain", "design_lqg", "design_lqi"]
 

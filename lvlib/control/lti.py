@@ -31,7 +31,8 @@ import control
 import numpy as np
 from scipy.optimize import brentq
 
-from lvlib.control.checks import check_frequencies, check_lti, check_real
+from lvlib.control.checks import check_lti
+from lvlib.util.checks import check_frequencies, check_real
 
 __all__ = [
     "abcd",

@@ -44,8 +44,9 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from lvlib.control.checks import check_frequencies, check_lti, check_matrix
+from lvlib.control.checks import check_lti
 from lvlib.control.lti import controller_matrices, find_crossings, ss_freqresp
+from lvlib.util.checks import check_frequencies, check_matrix
 
 __all__ = ["LoopMargins", "loop_margins", "loop_gain", "CrossCheck", "cross_check", "DiskMargin",
            "disk_margin", "nyquist_grid", "gain_sweep_poles"]
@@ -77,6 +78,14 @@ class LoopMargins:
         All gain-crossover frequencies [rad/s].
     crossover_pm_deg : tuple of float
         Signed phase margin at each gain crossover [deg].
+
+    Notes
+    -----
+    The margins are read off the Nyquist plot of ``L`` at unit gain whatever ``stable`` says.  When
+    ``stable`` is False there is no margin to instability: ``grm_db``, ``gm_db`` and ``pm_deg`` are then
+    the gain and phase changes that move the nearest crossing onto -1 (where a closed-loop pole crosses
+    the imaginary axis), not robustness margins; a table of margins reads them together with
+    ``stable``.
     """
 
     stable: bool
@@ -347,7 +356,8 @@ def cross_check(L: control.LTI, m: LoopMargins | None = None) -> CrossCheck:
     Returns
     -------
     CrossCheck
-        Largest mismatches [dB, deg] and python-control's default answer.
+        Largest mismatches [dB, deg] and python-control's default answer; a crossing found here that
+        python-control does not report counts as an infinite mismatch (stable loop or not).
 
     Raises
     ------
@@ -369,15 +379,17 @@ def cross_check(L: control.LTI, m: LoopMargins | None = None) -> CrossCheck:
         gm0, pm0, *_ = control.stability_margins(L)
     gm_all = np.atleast_1d(np.asarray(gm_all, dtype=float))
     pm_all = np.atleast_1d(np.asarray(pm_all, dtype=float))
+    # a crossing of loop_margins that python-control does not report has no counterpart: an infinite mismatch
+    gm_pos = gm_all[np.isfinite(gm_all) & (gm_all > 0)]
+    pm_fin = pm_all[np.isfinite(pm_all)]
     gmis = 0.0
     for k, wk in zip(m.critical_gains, m.critical_freqs):
-        if 0 < wk < np.inf and gm_all.size:
-            gmis = max(gmis, float(np.min(np.abs(20 * np.log10(gm_all[gm_all > 0])
-                                                 - 20 * np.log10(k)))))
+        if 0 < wk < np.inf:
+            gmis = max(gmis, float(np.min(np.abs(20 * np.log10(gm_pos) - 20 * np.log10(k))))
+                       if gm_pos.size else np.inf)
     pmis = 0.0
     for p in m.crossover_pm_deg:
-        if pm_all.size:
-            pmis = max(pmis, float(np.min(np.abs(np.abs(_wrap_deg(pm_all)) - abs(p)))))
+        pmis = max(pmis, float(np.min(np.abs(np.abs(_wrap_deg(pm_fin)) - abs(p)))) if pm_fin.size else np.inf)
     return CrossCheck(max_gain_mismatch_db=gmis, max_pm_mismatch_deg=pmis,
                       control_default_gm_db=float(20 * np.log10(gm0)) if gm0 > 0 else np.nan,
                       control_default_pm_deg=float(pm0))

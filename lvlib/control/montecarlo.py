@@ -23,7 +23,6 @@ import control
 import numpy as np
 
 from lvlib.control import params as cp
-from lvlib.control.checks import check_frequencies, check_int
 from lvlib.control.lti import closed_loop_2dof, controller_matrices, interpolated_crossings, ss_freqresp
 from lvlib.control.margins import LoopMargins, loop_gain, loop_margins
 from lvlib.control.plant import PlantParams, pitch_plant
@@ -34,6 +33,7 @@ from lvlib.control.uncertainty import (
     perturbed_params,
     sample_uniform,
 )
+from lvlib.util.checks import check_frequencies, check_int
 
 __all__ = ["SampleMargins", "sample_margins", "StabilityMap", "stability_map",
            "GridMargins", "grid_margins", "step_responses"]
@@ -114,11 +114,13 @@ def sample_margins(nominal: PlantParams, controller: control.StateSpace, n: int 
         If ``nominal`` is not a ``PlantParams``, ``controller`` not a ``StateSpace``, or ``n`` or
         ``seed`` not an integer (``seed=None``, an unseeded draw, is refused).
     ValueError
-        Bad samples (shape, box) or ``n < 0``.
+        Bad samples (shape, box, none) or ``n < 1``.
     """
     _check_nominal(nominal)
     _check_controller(controller)
-    d = sample_uniform(n, seed) if delta is None else check_delta(delta)
+    d = sample_uniform(check_int(n, "n", lo=1), seed) if delta is None else check_delta(delta)
+    if d.shape[0] == 0:
+        raise ValueError("delta: at least one sample is needed (the worst of no sample does not exist)")
     ms = []
     for row in d:
         G = pitch_plant(perturbed_params(nominal, row, ranges))

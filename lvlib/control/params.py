@@ -97,6 +97,16 @@ class UncertaintyRanges:
 
     A parameter ``p`` with nominal ``p0`` and half-width ``r`` varies as
     ``p = p0 (1 + r delta)`` with ``delta in [-1, 1]``.
+
+    ``mu_alpha``, ``omega`` and ``zeta`` must stay below 1 (a half-width of 1 or more reaches a zero or
+    negative aerodynamic gain, frequency or damping).  ``mu_c`` and ``K`` may be 1 or more: then
+    ``1 + r delta`` changes sign inside the box, a **sign uncertainty** (a control effectiveness or a
+    modal slope whose sign is not known); the study of a reversed first-mode slope in Chapter 4b uses it.
+
+    Raises
+    ------
+    ValueError
+        A half-width that is not finite and >= 0, or ``mu_alpha``, ``omega`` or ``zeta`` >= 1.
     """
 
     mu_alpha: float = 0.10

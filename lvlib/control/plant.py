@@ -34,7 +34,7 @@ import control
 import numpy as np
 
 from lvlib.control import params as cp
-from lvlib.control.checks import check_bool, check_frequencies
+from lvlib.util.checks import check_bool, check_frequencies
 
 __all__ = [
     "PlantParams",

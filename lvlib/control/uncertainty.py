@@ -20,7 +20,6 @@ import control
 import numpy as np
 
 from lvlib.control import params as cp
-from lvlib.control.checks import check_int, check_real, check_seed
 from lvlib.control.lti import closed_loop_2dof_matrices
 from lvlib.control.plant import (
     P_K,
@@ -34,6 +33,7 @@ from lvlib.control.plant import (
     plant_freqresp_batch,
     plant_matrices_batch,
 )
+from lvlib.util.checks import check_int, check_real, check_seed
 
 __all__ = [
     "NPARAM",

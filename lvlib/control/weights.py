@@ -95,6 +95,7 @@ class WeightParams1:
     def __post_init__(self) -> None:
         for f in fields(self):
             _positive(f.name, getattr(self, f.name))
+        _check_sensitivity_bounds(self.M_S, self.eps_S)
         if int(self.k) != self.k:
             raise ValueError(f"k must be a positive integer (the order of W_u), got {self.k!r}")
 
@@ -217,6 +218,13 @@ def check_weight(W: control.LTI, name: str = "weight", biproper: bool = False) -
                          "SB10AD fail or hang")
 
 
+def _check_sensitivity_bounds(M_S: float, eps_S: float) -> None:
+    if M_S < 1.0:
+        raise ValueError(f"M_S must be >= 1 (|S(j inf)| = 1 for a strictly proper loop), got {M_S!r}")
+    if eps_S >= M_S:
+        raise ValueError(f"eps_S must be < M_S (W_p1 is a low-pass weight), got eps_S={eps_S!r}, M_S={M_S!r}")
+
+
 def performance_weight_1(M_S: float, omega_b: float, eps_S: float) -> control.TransferFunction:
     """Performance weight W_p1 of eq. 4.29: ``(s/M_S + omega_b) / (s + omega_b eps_S)``.
 
@@ -238,10 +246,13 @@ def performance_weight_1(M_S: float, omega_b: float, eps_S: float) -> control.Tr
     Raises
     ------
     ValueError
-        If a parameter is not finite and positive.
+        If a parameter is not finite and positive, ``M_S < 1`` (a strictly proper loop has
+        ``|S(j inf)| = 1``: a peak bound below 1 cannot be met) or ``eps_S >= M_S`` (not a low-pass
+        weight: the low-frequency bound must be tighter than the peak bound).
     """
     M_S, omega_b, eps_S = (_positive(n, v) for n, v in
                            (("M_S", M_S), ("omega_b", omega_b), ("eps_S", eps_S)))
+    _check_sensitivity_bounds(M_S, eps_S)
     W = control.tf([1.0 / M_S, omega_b], [1.0, omega_b * eps_S])
     check_weight(W, "W_p1")
     return W

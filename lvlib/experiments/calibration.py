@@ -18,12 +18,13 @@ import numpy as np
 from scipy.optimize import minimize
 
 from lvlib.control import params as cp
-from lvlib.control.checks import check_lti, check_real
+from lvlib.control.checks import check_lti
 from lvlib.control.lqg import design_lqg, design_lqi
 from lvlib.control.margins import loop_gain, loop_margins
 from lvlib.control.plant import PlantParams, pitch_plant
 from lvlib.control.twoloop import design_two_loop
 from lvlib.experiments.dissertation import TABLE_4_2
+from lvlib.util.checks import check_real
 from lvlib.util.jitter import perturb
 
 __all__ = ["TWO_LOOP_TARGET", "Calibration", "calibrate", "calibrate_outer_weights"]

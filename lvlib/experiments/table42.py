@@ -30,7 +30,7 @@ import numpy as np
 
 from lvlib.control import montecarlo as mc
 from lvlib.control import params as cp
-from lvlib.control.checks import check_bool, check_int, check_lti, check_seed
+from lvlib.control.checks import check_lti
 from lvlib.control.hinf import design_2dof_hinf
 from lvlib.control.lqg import design_lqg, design_lqi
 from lvlib.control.margins import loop_gain, loop_margins
@@ -39,6 +39,7 @@ from lvlib.control.plant import PlantParams, pitch_plant
 from lvlib.control.twoloop import design_two_loop
 from lvlib.control.uncertainty import sample_uniform
 from lvlib.control.weights import WeightParams1, WeightParams2, primary_weight_set, weight_set_1, weight_set_2
+from lvlib.util.checks import check_bool, check_int, check_seed
 
 __all__ = [
     "DESIGN_NAMES",
@@ -215,7 +216,7 @@ def sampled_worst(params: PlantParams, K: control.StateSpace, n: int = 10_000,
         If ``n < 0``.
     """
     check_lti(K, "K", statespace=True)
-    n, seed = check_int(n, "n", lo=0), check_seed(seed)
+    n, seed = check_int(n, "n", lo=1), check_seed(seed)
     st = mc.stability_map(params, K, n=n, seed=seed)
     uns = st.unstable
     fr = (float(st.freq[uns].min()), float(st.freq[uns].max())) if uns.any() \

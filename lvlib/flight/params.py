@@ -51,9 +51,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from lvlib.control import params as cp
-from lvlib.control.checks import check_real
 from lvlib.models.rigid6 import Perturbation6
 from lvlib.models.scenario import Scenario, check_scenario
+from lvlib.util.checks import check_real
 
 __all__ = ["Actuator", "ACTUATOR", "Sensor", "SENSOR", "Criteria", "CRITERIA", "FlightParams", "PARAM_NAMES",
            "N_PARAMS", "PARAM_UNITS", "check_param_matrix"]

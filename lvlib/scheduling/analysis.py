@@ -22,7 +22,7 @@ import control
 import numpy as np
 
 from lvlib.control import params as cp
-from lvlib.control.checks import check_frequencies, check_int, check_lti, check_real, check_seed
+from lvlib.control.checks import check_lti
 from lvlib.control.lti import abcd
 from lvlib.control.margins import LoopMargins, loop_gain, loop_margins
 from lvlib.control.plant import P_K, P_MU_ALPHA, P_MU_C
@@ -30,6 +30,7 @@ from lvlib.control.uncertainty import closed_loop_eigvals, sample_uniform
 from lvlib.scheduling.plant import ScheduledPlant, check_times
 from lvlib.scheduling.polytopic import PolytopicController
 from lvlib.scheduling.vertices import check_plant
+from lvlib.util.checks import check_frequencies, check_int, check_real, check_seed
 
 __all__ = ["FrozenMargins", "frozen_margins", "SampledStability", "sampled_stability", "InterpolationError",
            "plant_interpolation_error", "LTVResult", "simulate_ltv", "Smoothness", "smoothness",

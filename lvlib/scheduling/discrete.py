@@ -30,7 +30,7 @@ import numpy as np
 from scipy.linalg import expm
 
 from lvlib.control import params as cp
-from lvlib.control.checks import check_int, check_lti, check_seed
+from lvlib.control.checks import check_lti
 from lvlib.control.lti import abcd, controller_matrices
 from lvlib.control.margins import LoopMargins, loop_margins
 from lvlib.control.uncertainty import batch_plant_matrices, sample_uniform
@@ -38,6 +38,7 @@ from lvlib.scheduling.analysis import Controller, check_controller, controller_a
 from lvlib.scheduling.plant import ScheduledPlant, check_times
 from lvlib.scheduling.polytopic import PolytopicController
 from lvlib.scheduling.vertices import check_plant
+from lvlib.util.checks import check_int, check_seed
 
 __all__ = ["tustin", "zoh", "w_plane", "discrete_loop", "discrete_margins", "DiscreteFrozenMargins",
            "discrete_frozen_margins", "discrete_sampled_stability", "DiscreteSchedule", "discretize_schedule",

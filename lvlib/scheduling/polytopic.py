@@ -28,8 +28,9 @@ import control
 import numpy as np
 from scipy.linalg import solve_continuous_lyapunov
 
-from lvlib.control.checks import check_frequencies, check_lti
+from lvlib.control.checks import check_lti
 from lvlib.control.lti import ControllerMatrices, abcd, ss_freqresp
+from lvlib.util.checks import check_frequencies
 
 __all__ = ["PolytopicController", "polytopic_controller", "balanced_realization", "controller_distance",
            "realization_distance"]

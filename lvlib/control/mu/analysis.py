@@ -13,12 +13,12 @@ import control
 import numpy as np
 
 from lvlib.control import params as cp
-from lvlib.control.checks import check_bool, check_int, check_seed
 from lvlib.control.mu.lft import closed_loop_lft, plant_lft
 from lvlib.control.mu.lower import WorstCase, worst_case
 from lvlib.control.mu.upper import mu_upper
 from lvlib.control.plant import PlantParams
 from lvlib.control.uncertainty import NPARAM
+from lvlib.util.checks import check_bool, check_int, check_seed
 
 __all__ = ["MuResult", "mu_analysis"]
 

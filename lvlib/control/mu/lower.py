@@ -17,7 +17,6 @@ import scipy.linalg
 from scipy.optimize import minimize
 
 from lvlib.control import params as cp
-from lvlib.control.checks import check_int, check_real, check_seed
 from lvlib.control.lti import closed_loop_2dof_matrices
 from lvlib.control.plant import (
     P_K,
@@ -41,6 +40,7 @@ from lvlib.control.uncertainty import (
     sample_uniform,
     sample_vertices,
 )
+from lvlib.util.checks import check_int, check_real, check_seed
 from lvlib.util.jitter import perturb
 
 __all__ = ["WorstCase", "lower_bound_at", "worst_case"]

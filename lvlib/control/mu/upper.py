@@ -19,8 +19,9 @@ import numpy as np
 import scipy.linalg
 import slycot
 
-from lvlib.control.checks import check_frequencies, check_int, check_lti
+from lvlib.control.checks import check_lti
 from lvlib.control.lti import ss_freqresp
+from lvlib.util.checks import check_frequencies, check_int
 from lvlib.util.jitter import perturb
 
 __all__ = ["complex_mu_upper", "dg_upper", "dg_scaling_matrices", "mu_upper"]
@@ -330,9 +331,10 @@ def mu_upper(M: control.StateSpace, omega: np.ndarray, pairs: tuple[int, ...] = 
         Repeated real scalar 2x2 blocks (first indices), e.g. ``LFT.pairs``; ``()``
         treats every entry as an independent real scalar (still a valid bound).
     iters : int
-        BFGS iterations (``method="dg"``): all frequencies are optimized at once
+        BFGS iterations (``method="dg"``), >= 0: all frequencies are optimized at once
         (vectorized eigenvalue decompositions), each from the better of its
-        Osborne-balanced complex-mu scaling and ``theta0``.
+        Osborne-balanced complex-mu scaling and ``theta0``.  ``iters=0`` optimizes nothing and
+        returns the D-G bound at that starting scaling: still a valid (looser) upper bound.
     method : {"dg", "ab13md"}
         ``"dg"`` (default) or ``"ab13md"``: SLICOT AB13MD via slycot (the same bound family
         for independent 1x1 real blocks only, so ``pairs`` must be empty; one frequency at a
