@@ -20,6 +20,7 @@ and be stale at once); ``--allow-dirty`` overrides this for a trial run.
 from __future__ import annotations
 
 import argparse
+import os
 import subprocess
 import sys
 import time
@@ -72,6 +73,12 @@ JOBS: tuple[Job, ...] = (
         reads=("flyable_guidance.json", "scheduling_vertices.json", "scheduling_discrete.json"), alone=True),
     Job("bench_control"),   # a console benchmark: writes no data file, runs only when named
 )
+
+
+#: the environment of every script: single-threaded OpenBLAS unless the caller sets it (as ``make data`` does;
+#: threaded OpenBLAS changes the last digits of the trajectory solves, and the landing of some, and it made
+#: SLICOT's SB10AD about 30 times slower on a 2-core machine)
+CHILD_ENV = {**os.environ, "OPENBLAS_NUM_THREADS": os.environ.get("OPENBLAS_NUM_THREADS", "1")}
 
 
 def producers() -> dict[str, str]:
@@ -209,7 +216,7 @@ def main(argv: list[str]) -> int:
             tqdm.write(f"{job.script}: running ({'; '.join(reasons)})")
             log = open(logs / f"{job.script}.log", "w")
             proc = subprocess.Popen([sys.executable, str(ROOT / "scripts" / f"{job.script}.py"), *job.args],
-                                    cwd=ROOT, stdout=log, stderr=subprocess.STDOUT)
+                                    cwd=ROOT, stdout=log, stderr=subprocess.STDOUT, env=CHILD_ENV)
             running[job.script] = (job, proc, time.perf_counter(), log)
             bar.set_postfix_str(", ".join(running))
             launched = True
