@@ -74,3 +74,12 @@ NO_INPUT = {
                          ids=[c.id for c in SCHEDULING_STUDY_CASES + ENSEMBLE_CASES])
 def test_bad_input(case):
     run(case)
+
+
+def test_landings_nan_is_a_member_that_did_not_converge():
+    """Documented behaviour: a non-finite value is a member that did not converge, kept out of the optima."""
+    g = en.landings([1.0, np.nan, 1.2, np.inf], tol=0.5)
+    assert len(g.optima) == 1 and g.optima[0].members == (0, 2)
+    assert np.isnan(g.values[1]) and g.to_dict()["values"][1] is None
+    with pytest.raises(ValueError, match="no member converged"):
+        en.landings([np.nan, np.nan])

@@ -871,8 +871,14 @@ def _reference_tracking_note(d) -> str:
     for payload in (d.get("flight") or {}).values():
         w = _get(payload, "why", "flights", "hinf")
         if isinstance(w, Mapping) and w.get("max_error_reference_deg") is not None:
-            return (f"; it follows its reference model's response within {w['max_error_reference_deg']:.2f} deg, the"
-                    f" rest of the {w['error_settled_deg']:.2f} deg error is the designed lag")
+            split = w.get("at_worst_deg") or {}
+            at_worst = (f": of it, {abs(split['lag']):.2f} deg is the designed lag of the reference model and"
+                        f" {abs(split['error_reference']):.2f} deg the error against the model's response"
+                        if {"lag", "error_reference"} <= set(split) else "")
+            return (f"; the largest error after the settling window, {w['error_settled_deg']:.2f} deg at"
+                    f" {w['error_settled_t']:.2f} s{at_worst}; over the whole flight it follows the reference model's"
+                    f" response within {w['max_error_reference_deg']:.2f} deg (largest at"
+                    f" {w['max_error_reference_t']:.2f} s)")
     return ""
 
 
