@@ -18,7 +18,7 @@ export PYDEVD_DISABLE_FILE_VALIDATION := 1
 # threaded OpenBLAS made SLICOT SB10AD ~30x slower on this 2-core machine
 export OPENBLAS_NUM_THREADS := 1
 # the chapters are the notebooks listed in _toc.yml (drafts not yet in the book are not tested)
-CHAPTERS := $(addsuffix .ipynb,$(filter-out book/index book/glossary,$(shell grep -o 'book/[A-Za-z0-9_]*' _toc.yml)))
+CHAPTERS := $(addsuffix .ipynb,$(filter-out book/glossary,$(shell grep -o 'book/[A-Za-z0-9_]*' _toc.yml)))
 NBVAL := $(PY) -m pytest --nbval $(CHAPTERS) --nbval-sanitize-with book/sanitize.cfg -p no:cacheprovider
 
 .PHONY: book html test unit lint nbval test-portable data execute check-html check-install install clean

@@ -22,7 +22,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 TOC = (ROOT / "_toc.yml").read_text()
-CHAPTERS = [ROOT / f"{m}.ipynb" for m in re.findall(r"file:\s*(book/\w+)", TOC) if (ROOT / f"{m}.ipynb").exists()]
+CHAPTERS = [ROOT / f"{m}.ipynb" for m in re.findall(r"(?:file|root):\s*(book/\w+)", TOC)
+            if (ROOT / f"{m}.ipynb").exists()]
 
 _REF_WORDS = (r"eqs?\.|equations?|Tables?|Figs?\.|Figures?|sections?|Sections?|Chapters?|chapters?|"
               r"Remarks?|Lemmas?|Assumptions?|Appendix|Algorithm|cases?|Cases?|steps?|Steps?|modes?")
