@@ -37,7 +37,8 @@ sphinx:
     # MathJax 3 served from the build itself (npm package mathjax@3.2.2, installed by the Makefile into
     # _deps/static/mathjax): the pages render formulas offline.  A relative mathjax_path is taken
     # from the _static directory of the built book.
-    html_static_path: ["_deps/static"]
+    html_static_path: ["_deps/static", "book/_static"]
+    html_css_files: ["lvlib.css"]
     mathjax_path: "mathjax/tex-chtml.js"
 parse:
   myst_enable_extensions:

@@ -3,7 +3,8 @@
 Run by ``make check-html`` after the book is built (``make html`` or ``make book``).  For each page:
 every formula typeset by MathJax (as many ``mjx-container`` elements as math nodes, no
 ``mjx-merror``), every image loaded, no console error, every internal link and anchor resolves, and
-no request leaves ``file://``.  A screenshot of each page goes to ``_build/screenshots/``.
+no request leaves ``file://``, no table is wider than the text column at 1280 px and glued values are
+set in the body font.  A screenshot of each page goes to ``_build/screenshots/``.
 """
 from __future__ import annotations
 
@@ -73,6 +74,13 @@ def test_page_renders_offline(browser, page):
     broken = pg.evaluate("""() => Array.from(document.images)
         .filter(i => !(i.complete && i.naturalWidth > 0)).map(i => i.getAttribute('src'))""")
     hrefs = pg.evaluate("() => Array.from(document.querySelectorAll('a[href]')).map(a => a.getAttribute('href'))")
+    # tables wider than their column (content scrolled out of sight) and glued values set in bold
+    wide = pg.evaluate("""() => Array.from(document.querySelectorAll('article table'))
+        .filter(t => t.scrollWidth > t.parentElement.clientWidth + 1)
+        .map(t => (t.querySelector('th, td') || t).textContent.trim().slice(0, 40))""")
+    bold = pg.evaluate("""() => Array.from(document.querySelectorAll('span.pasted-text'))
+        .filter(e => !e.closest('strong, b, th, h1, h2, h3, h4') && Number(getComputedStyle(e).fontWeight) >= 600)
+        .length""")
     SHOTS.mkdir(parents=True, exist_ok=True)
     pg.screenshot(path=str(SHOTS / (str(page.relative_to(HTML)).replace("/", "__") + ".png")), full_page=True)
     ctx.close()
@@ -82,6 +90,8 @@ def test_page_renders_offline(browser, page):
     assert not broken, f"images not loaded: {broken}"
     assert not errors, f"console errors: {errors}"
     assert not remote, f"requests that leave file://: {remote}"
+    assert not wide, f"tables wider than the page's text column at 1280 px (first cells): {wide}"
+    assert bold == 0, f"{bold} glued values set in bold outside headings and bold text"
     bad = []
     for h in hrefs:
         u = urlparse(h)
