@@ -11,4 +11,5 @@ chapters:
   - file: book/04d_flight
   - file: book/04e_campaigns
   - file: book/05_scorecard
+  - file: book/06_performance
   - file: book/glossary
