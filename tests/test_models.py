@@ -61,15 +61,15 @@ def test_mass_is_integral_of_mass_flow():
 
 
 def test_bad_vehicle_and_mission_raise():
-    with pytest.raises(ValueError, match="m0"):
+    with pytest.raises(ValueError, match=r"Vehicle: m0 must be in \(0, inf\), got -1\.0"):
         Vehicle(m0=-1.0)
-    with pytest.raises(ValueError, match=r"Vehicle: sea-level thrust does not exceed the lift-off weight"):
+    with pytest.raises(ValueError, match=r"Vehicle: sea-level thrust 6.* N does not exceed the lift-off weight"):
         Vehicle(t_vac=1.0e6)  # cannot lift off
     with pytest.raises(ValueError, match=r"Mission: need 0 < t_vertical < t_f"):
         Mission(t_vertical=130.0)
     with pytest.raises(ValueError, match=r"ThrottleBucket: level must be in \(0, 1\]"):
         ThrottleBucket(level=0.0)
-    with pytest.raises(ValueError, match=r"WindProfile: parameters must be finite"):
+    with pytest.raises(ValueError, match=r"WindProfile: peak_y must be finite, got nan"):
         WindProfile(peak_y=np.nan)
 
 

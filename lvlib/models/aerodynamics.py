@@ -191,22 +191,40 @@ def air_data(v_rel_vec, rho, a) -> AirData:
     Parameters
     ----------
     v_rel_vec : array_like, shape (..., 3)
-        Air-relative velocity V - V_wind [m/s] (eq. 2.8), any frame.
+        Air-relative velocity V - V_wind [m/s] (eq. 2.8), any frame; finite.
     rho : array_like
-        Density [kg/m^3].
+        Density [kg/m^3], finite and >= 0.
     a : array_like
-        Speed of sound [m/s].
+        Speed of sound [m/s], finite and > 0.
 
     Returns
     -------
     AirData
         Air-relative speed [m/s], Mach number [-] and dynamic pressure [Pa].
+
+    Raises
+    ------
+    TypeError
+        If ``rho`` or ``a`` is not numeric.
+    ValueError
+        If ``v_rel_vec`` has no last dimension of 3 components or is not finite, ``rho`` is negative
+        or not finite, or ``a`` is not finite and > 0 (the Mach number would be infinite).
     """
     vec = np.asarray(v_rel_vec, float)
     if vec.ndim < 1 or vec.shape[-1] != 3:
         raise ValueError(f"v_rel_vec: the last dimension must have 3 components, got shape {vec.shape}")
+    if not np.all(np.isfinite(vec)):
+        raise ValueError("v_rel_vec: the air-relative velocity must be finite")
+    rho_a, a_a = np.asarray(rho), np.asarray(a)
+    for name, x, given in (("rho", rho_a, rho), ("a", a_a, a)):
+        if x.dtype.kind not in "iuf":
+            raise TypeError(f"{name} must be real numbers, got {type(given).__name__} of dtype {x.dtype}")
+    if not np.all((rho_a >= 0) & (rho_a < np.inf)):
+        raise ValueError(f"rho: the density must be finite and >= 0 [kg/m^3], got {rho!r}")
+    if not np.all((a_a > 0) & (a_a < np.inf)):
+        raise ValueError(f"a: the speed of sound must be finite and > 0 [m/s], got {a!r}")
     v = np.linalg.norm(vec, axis=-1)
-    return AirData(v, v / np.asarray(a), 0.5 * np.asarray(rho) * v**2)
+    return AirData(v, v / a_a, 0.5 * rho_a * v**2)
 
 
 def aero_angles(v_rel_body, xp: Backend = NUMPY):
@@ -225,12 +243,35 @@ def aero_angles(v_rel_body, xp: Backend = NUMPY):
         ``alpha = atan2(w, u)`` (eq. 2.10 as corrected), ``beta = asin(v / V)`` (eq. 2.11) and
         ``alpha_T = atan2(sqrt(v^2 + w^2), u)``, the angle between the body axis and the air-relative
         velocity (the load measure of eq. 3.32).
+
+    Raises
+    ------
+    ValueError
+        If ``v_rel_body`` does not have 3 components.
+    TypeError
+        If ``xp`` is not a back-end.
+
+    Notes
+    -----
+    At zero airspeed (``u = v = w = 0``, e.g. lift-off from rest in calm air) the angles are not
+    defined; with NumPy they are ``alpha = beta = alpha_T = 0`` there, the limit along a vertical
+    rise in calm air (where ``Q = 0``, so the load ``Q alpha_T`` is 0 either way).  Every sample with
+    a non-zero airspeed is computed by the formulas above.  The CasADi expression is the formulas
+    as they are (``beta`` is undefined at zero airspeed).
     """
     if len(v_rel_body) != 3:
         raise ValueError(f"v_rel_body: expected the 3 components (u, v, w), got {len(v_rel_body)}")
     check_backend(xp)
     u, v, w = v_rel_body
     V = xp.sqrt(u * u + v * v + w * w)
+    if xp.name == "numpy":
+        still = V == 0.0
+        if np.any(still):      # zero airspeed: the angles' limit in a vertical rise, 0 (see Notes)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                alpha = np.where(still, 0.0, np.arctan2(w, u))[()]
+                beta = np.where(still, 0.0, np.arcsin(v / np.where(still, 1.0, V)))[()]
+                alpha_t = np.where(still, 0.0, np.arctan2(np.sqrt(v * v + w * w + 1e-300), u))[()]
+            return alpha, beta, alpha_t
     alpha = xp.arctan2(w, u)
     beta = xp.arcsin(v / V)
     alpha_t = xp.arctan2(xp.sqrt(v * v + w * w + 1e-300), u)

@@ -32,12 +32,18 @@ from lvlib.models.backend import CASADI, NUMPY, Backend, check_backend
 from lvlib.models.frames import body_axis
 from lvlib.models.propulsion import mass, thrust
 from lvlib.models.scenario import Scenario, check_scenario
+from lvlib.util.checks import check_real
 
 __all__ = ["FlightState3", "Forces3", "forces3", "body_air_velocity", "evaluate3", "rhs3", "rhs3_symbolic",
            "rhs3_function", "initial_state",
            "Attitude", "attitude_from_acceleration", "guidance_from_acceleration", "qalpha_squared_symbolic"]
 
 InversionForm = Literal["asin", "direction"]
+
+#: how far past the final time t_f [s] :func:`rhs3` accepts ``t`` (the round-off of an integrator's last
+#: step; scipy's solve_ivp evaluates within its span)
+T_TOLERANCE = 1e-6
+_INF = float("inf")
 
 
 @dataclass(frozen=True)
@@ -225,11 +231,11 @@ def rhs3(sc: Scenario, t: float, x, theta: float, psi: float) -> np.ndarray:
     sc : Scenario
         Vehicle, mission and wind.
     t : float
-        Time [s].
+        Time since lift-off [s], within the flight ``[0, t_f]`` (``t_f + T_TOLERANCE`` accepted).
     x : array_like, shape (6,)
         State ``[X, Y, Z, X', Y', Z']`` [m, m/s].
     theta, psi : float
-        Pitch and yaw commands [rad].
+        Pitch and yaw commands [rad], finite.
 
     Returns
     -------
@@ -238,9 +244,21 @@ def rhs3(sc: Scenario, t: float, x, theta: float, psi: float) -> np.ndarray:
 
     Raises
     ------
+    TypeError
+        If ``sc`` is not a Scenario or ``t``, ``theta``, ``psi`` is not a real number.
     ValueError
-        If the altitude leaves [0, 86] km or the Mach number leaves the aerodynamic table.
+        If ``t`` is outside the flight ``[0, t_f]``, ``theta`` or ``psi`` is not finite, ``x`` does not
+        have 6 components, the altitude leaves [0, 86] km or the Mach number leaves the aerodynamic
+        table.
     """
+    check_scenario(sc)
+    # floats in range pass without a NumPy call (rhs3 runs at every stage of an integrator)
+    if not (isinstance(t, float) and 0.0 <= t <= sc.tf + T_TOLERANCE):
+        if not 0.0 <= check_real(t, "t") <= sc.tf + T_TOLERANCE:
+            raise ValueError(f"t must be in the flight [0, t_f] = [0, {sc.tf:g}] s, got {t!r}")
+    for name, a in (("theta", theta), ("psi", psi)):
+        if not (isinstance(a, float) and -_INF < a < _INF):
+            check_real(a, name)
     x = np.asarray(x, float)
     if x.shape != (6,):
         raise ValueError(f"x: the state [X, Y, Z, X', Y', Z'] has 6 components, got shape {x.shape}")
@@ -483,9 +501,9 @@ def guidance_from_acceleration(accel, f_x, m, g: float) -> tuple[np.ndarray, np.
     f_x : array_like, shape (n,)
         Axial force T - D [N].
     m : array_like, shape (n,)
-        Mass [kg].
+        Mass [kg], finite and > 0.
     g : float
-        Gravity [m/s^2].
+        Gravity [m/s^2], finite and > 0.
 
     Returns
     -------
@@ -495,13 +513,19 @@ def guidance_from_acceleration(accel, f_x, m, g: float) -> tuple[np.ndarray, np.
 
     Raises
     ------
+    TypeError
+        If ``g`` is not a real number.
     ValueError
-        When ``X'' + g <= 0`` (thrust pointing downwards) or ``|m Z'' / f_x| > 1`` (not reachable).
+        When ``accel`` is not of shape (n, 3), a mass is not finite and > 0, ``g`` is not finite and
+        > 0, ``X'' + g <= 0`` (thrust pointing downwards) or ``|m Z'' / f_x| > 1`` (not reachable).
     """
     accel = np.atleast_2d(np.asarray(accel, float))
     f_x, m = np.asarray(f_x, float), np.asarray(m, float)
     if accel.ndim != 2 or accel.shape[1] != 3:
         raise ValueError(f"accel: expected shape (n, 3), got {accel.shape}")
+    if not np.all((m > 0) & (m < np.inf)):
+        raise ValueError(f"m: the mass must be finite and > 0 [kg], got min {float(np.min(m))!r}")
+    check_real(g, "g", lo=0.0, lo_open=True, hi_open=True)
     if np.any(accel[:, 0] + g <= 0):
         raise ValueError("accel: X'' + g must be positive (eq. 3.23)")
     if np.any(np.abs(-m * accel[:, 2] / f_x) > 1):

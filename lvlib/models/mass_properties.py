@@ -50,6 +50,7 @@ from lvlib.models.backend import NUMPY, Backend, check_backend
 from lvlib.models.dynamics import FlightState3
 from lvlib.models.propulsion import mass
 from lvlib.models.scenario import Scenario, Vehicle, check_scenario
+from lvlib.util.checks import check_int, check_real
 
 __all__ = [
     "Body",
@@ -65,19 +66,6 @@ __all__ = [
 ]
 
 _MASS_RTOL = 1e-9
-
-
-def _finite(value: object, name: str, positive: bool = False, nonneg: bool = False) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
-    v = float(value)
-    if not np.isfinite(v):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    if positive and v <= 0:
-        raise ValueError(f"{name} must be > 0, got {value!r}")
-    if nonneg and v < 0:
-        raise ValueError(f"{name} must be >= 0, got {value!r}")
-    return v
 
 
 @dataclass(frozen=True)
@@ -115,10 +103,10 @@ class Body:
     provenance: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
-        _finite(self.mass, f"Body {self.name!r}: mass", positive=True)
-        _finite(self.radius, f"Body {self.name!r}: radius", nonneg=True)
-        a = _finite(self.x_aft, f"Body {self.name!r}: x_aft")
-        b = _finite(self.x_fwd, f"Body {self.name!r}: x_fwd")
+        check_real(self.mass, f"Body {self.name!r}: mass", lo=0.0, lo_open=True, hi_open=True)
+        check_real(self.radius, f"Body {self.name!r}: radius", lo=0.0, hi_open=True)
+        a = check_real(self.x_aft, f"Body {self.name!r}: x_aft")
+        b = check_real(self.x_fwd, f"Body {self.name!r}: x_fwd")
         if b < a:
             raise ValueError(f"Body {self.name!r}: x_fwd must be >= x_aft, got {b} < {a}")
 
@@ -157,13 +145,13 @@ class Tank:
     provenance: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
-        a = _finite(self.x_aft, f"Tank {self.name!r}: x_aft")
-        b = _finite(self.x_fwd, f"Tank {self.name!r}: x_fwd")
+        a = check_real(self.x_aft, f"Tank {self.name!r}: x_aft")
+        b = check_real(self.x_fwd, f"Tank {self.name!r}: x_fwd")
         if b <= a:
             raise ValueError(f"Tank {self.name!r}: x_fwd must be > x_aft, got {b} <= {a}")
-        _finite(self.radius, f"Tank {self.name!r}: radius", positive=True)
-        _finite(self.density, f"Tank {self.name!r}: density", positive=True)
-        s = _finite(self.share, f"Tank {self.name!r}: share", positive=True)
+        check_real(self.radius, f"Tank {self.name!r}: radius", lo=0.0, lo_open=True, hi_open=True)
+        check_real(self.density, f"Tank {self.name!r}: density", lo=0.0, lo_open=True, hi_open=True)
+        s = check_real(self.share, f"Tank {self.name!r}: share", lo=0.0, lo_open=True, hi_open=True)
         if s > 1:
             raise ValueError(f"Tank {self.name!r}: share must be <= 1, got {s}")
 
@@ -231,15 +219,15 @@ class VehicleLayout:
         shares = sum(k.share for k in self.tanks)
         if abs(shares - 1.0) > 1e-9:
             raise ValueError(f"VehicleLayout: tank shares must sum to 1, got {shares:.12g}")
-        p = _finite(self.propellant, "VehicleLayout: propellant", positive=True)
+        p = check_real(self.propellant, "VehicleLayout: propellant", lo=0.0, lo_open=True, hi_open=True)
         for k in self.tanks:
             if k.share * p > k.capacity * (1 + 1e-12):
                 raise ValueError(f"VehicleLayout: propellant {k.share * p:.0f} kg does not fit tank "
                                  f"{k.name!r} (capacity {k.capacity:.0f} kg)")
-        _finite(self.gimbal_station, "VehicleLayout: gimbal_station")
-        _finite(self.cp_station, "VehicleLayout: cp_station")
-        _finite(self.inertia_scale, "VehicleLayout: inertia_scale", positive=True)
-        L = _finite(self.length, "VehicleLayout: length", positive=True)
+        check_real(self.gimbal_station, "VehicleLayout: gimbal_station")
+        check_real(self.cp_station, "VehicleLayout: cp_station")
+        check_real(self.inertia_scale, "VehicleLayout: inertia_scale", lo=0.0, lo_open=True, hi_open=True)
+        L = check_real(self.length, "VehicleLayout: length", lo=0.0, lo_open=True, hi_open=True)
         # stations run from the nozzle exit plane (0) to the nose tip (length): every part lies on the vehicle
         where = [(f"body {b.name!r}", x) for b in self.bodies for x in (b.x_aft, b.x_fwd)]
         where += [(f"tank {k.name!r}", x) for k in self.tanks for x in (k.x_aft, k.x_fwd)]
@@ -605,9 +593,10 @@ def calibrate_layout(layout: VehicleLayout, sc: Scenario, flight: FlightState3, 
     Raises
     ------
     TypeError
-        Wrong argument types.
+        Wrong argument types (``max_iter`` not an integer).
     ValueError
-        Non-positive targets or ``l_alpha``, a bad flight, a layout that does not match the vehicle.
+        Non-positive targets or ``l_alpha``, ``max_iter < 1``, a bad flight, a layout that does not
+        match the vehicle.
     RuntimeError
         If ``t*`` does not settle within ``max_iter`` iterations.
     """
@@ -615,12 +604,11 @@ def calibrate_layout(layout: VehicleLayout, sc: Scenario, flight: FlightState3, 
     veh = sc.vehicle
     check_layout(layout, veh)
     fl = _check_flight(flight)
-    mu_alpha = _finite(mu_alpha, "mu_alpha", positive=True)
-    mu_c = _finite(mu_c, "mu_c", positive=True)
+    mu_alpha = check_real(mu_alpha, "mu_alpha", lo=0.0, lo_open=True, hi_open=True)
+    mu_c = check_real(mu_c, "mu_c", lo=0.0, lo_open=True, hi_open=True)
     if l_alpha is not None:
-        l_alpha = _finite(l_alpha, "l_alpha", positive=True)
-    if isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer)) or max_iter < 1:
-        raise ValueError(f"max_iter must be an integer >= 1, got {max_iter!r}")
+        l_alpha = check_real(l_alpha, "l_alpha", lo=0.0, lo_open=True, hi_open=True)
+    check_int(max_iter, "max_iter", lo=1)
     t = np.asarray(fl.t, float)
     base = layout.replace(inertia_scale=1.0)
     mp = mass_properties(base, veh, t)

@@ -11,7 +11,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from lvlib.models.atmosphere import G0
-from lvlib.models.backend import NUMPY, Backend
+from lvlib.models.backend import NUMPY, Backend, check_backend
+from lvlib.util.checks import check_real
 
 __all__ = ["ThrottleBucket", "thrust", "mass_flow", "mass"]
 
@@ -32,6 +33,14 @@ class ThrottleBucket:
         Start of the down-ramp and of the up-ramp [s], ``t_down + ramp <= t_up``.
     ramp : float
         Ramp duration [s], > 0.
+
+    Raises
+    ------
+    TypeError
+        A field that is not a real number.
+    ValueError
+        A non-finite field, ``level`` outside (0, 1], ``t_down < 0``, ``ramp <= 0`` or
+        ``t_down + ramp > t_up``.
     """
 
     level: float = 1.0
@@ -40,12 +49,13 @@ class ThrottleBucket:
     ramp: float = 5.0
 
     def __post_init__(self):
-        if not all(np.isfinite(v) for v in (self.level, self.t_down, self.t_up, self.ramp)):
-            raise ValueError("ThrottleBucket: level, t_down, t_up and ramp must be finite")
-        if not (0.0 < self.level <= 1.0):
-            raise ValueError(f"ThrottleBucket: level must be in (0, 1], got {self.level}")
-        if not (self.ramp > 0.0 and self.t_down >= 0.0 and self.t_down + self.ramp <= self.t_up):
-            raise ValueError("ThrottleBucket: need ramp > 0, t_down >= 0 and t_down + ramp <= t_up")
+        check_real(self.level, "ThrottleBucket: level", lo=0.0, hi=1.0, lo_open=True)
+        check_real(self.t_down, "ThrottleBucket: t_down", lo=0.0, hi_open=True)
+        check_real(self.t_up, "ThrottleBucket: t_up")
+        check_real(self.ramp, "ThrottleBucket: ramp", lo=0.0, lo_open=True, hi_open=True)
+        if not self.t_down + self.ramp <= self.t_up:
+            raise ValueError(f"ThrottleBucket: need t_down + ramp <= t_up, got t_down = {self.t_down!r}, "
+                             f"ramp = {self.ramp!r}, t_up = {self.t_up!r}")
 
     def knots(self) -> tuple[float, float, float, float]:
         """The corners of the schedule, where the throttle's slope jumps [s].
@@ -114,30 +124,93 @@ def _check_schedule(schedule) -> None:
         raise TypeError(f"schedule: expected a ThrottleBucket, got {type(schedule).__name__}")
 
 
+_INF = float("inf")
+
+
+def _check_constant(value, name: str, positive: bool) -> None:
+    """Check an engine constant (``t_vac``, ``isp``, ``exit_area``, ``m0``) that is a number.
+
+    A float in range passes without a NumPy call (the common case, once per time step of the
+    simulators); a CasADi expression (e.g. a symbolic dispersion factor times the nominal value) is
+    not checked.
+    """
+    if isinstance(value, float) and (0.0 < value < _INF if positive else 0.0 <= value < _INF):
+        return
+    if isinstance(value, np.ndarray):
+        if not ((value > 0 if positive else value >= 0) & (value < _INF)).all():
+            raise ValueError(f"{name} must be finite and {'> 0' if positive else '>= 0'}, got {value!r}")
+    elif type(value).__module__.split(".")[0] != "casadi":
+        check_real(value, name, lo=0.0, lo_open=positive, hi_open=True)
+
+
+def _check_nonnegative(x, name: str, what: str) -> None:
+    """NumPy back-end: ``x`` (a number or an array) finite and >= 0, with one reduction for an array.
+
+    NaN fails the comparisons; a float is compared without a NumPy call.
+    """
+    if isinstance(x, float):
+        ok = 0.0 <= x < _INF
+    else:
+        a = x if isinstance(x, np.ndarray) else np.asarray(x)
+        if a.dtype.kind not in "iuf":
+            raise TypeError(f"{name} must be a number or an array of numbers, got {type(x).__name__}")
+        ok = bool(((a >= 0) & (a < _INF)).all())
+    if not ok:
+        raise ValueError(f"{name} must be finite and >= 0 ({what}), got {x!r}")
+
+
+def _check_time(t) -> None:
+    _check_nonnegative(t, "t", "time since lift-off [s]")
+
+
+def _burnout_time(m0: float, t_vac: float, isp: float, schedule: ThrottleBucket) -> float:
+    """The time [s] at which the mass of :func:`mass` reaches 0 (the integral of tau is increasing)."""
+    from scipy.optimize import brentq
+
+    target = m0 * G0 * isp / t_vac                       # integral of tau that burns m0
+    return float(brentq(lambda s: float(schedule.integral(s)) - target, 0.0, target / schedule.level + 1.0))
+
+
 def thrust(t, p_ambient, t_vac: float, exit_area: float, schedule: ThrottleBucket, xp: Backend = NUMPY):
     """Thrust ``T = tau(t) T_vac - A_e p(h)`` (section 2.5, the exit pressure read as ambient).
 
     Parameters
     ----------
     t : float, array or casadi.SX
-        Time [s].
+        Time since lift-off [s] (NumPy: finite and >= 0).
     p_ambient : float, array or casadi.SX
-        Ambient pressure p(h) [Pa].
+        Ambient pressure p(h) [Pa] (NumPy: finite and >= 0).
     t_vac : float
-        Vacuum thrust at full throttle [N].
+        Vacuum thrust at full throttle [N], finite and > 0 (a CasADi expression is not checked).
     exit_area : float
-        Nozzle exit area A_e [m^2].
+        Nozzle exit area A_e [m^2], finite and >= 0 (a CasADi expression is not checked).
     schedule : ThrottleBucket
         Throttle schedule tau(t).
     xp : Backend
-        :data:`~lvlib.models.backend.NUMPY` or :data:`~lvlib.models.backend.CASADI`.
+        :data:`~lvlib.models.backend.NUMPY` or :data:`~lvlib.models.backend.CASADI` (symbolic ``t``
+        and ``p_ambient``: not checked, they are expression graphs).
 
     Returns
     -------
     array or casadi.SX
         Thrust [N].
+
+    Raises
+    ------
+    TypeError
+        If ``schedule`` is not a :class:`ThrottleBucket`, ``xp`` not a back-end, or ``t_vac`` /
+        ``exit_area`` neither a number nor a CasADi expression.
+    ValueError
+        ``t_vac`` not finite and > 0, ``exit_area`` not finite and >= 0; with NumPy, a time that is
+        negative or not finite, or an ambient pressure that is negative or not finite.
     """
     _check_schedule(schedule)
+    check_backend(xp)
+    _check_constant(t_vac, "t_vac", positive=True)
+    _check_constant(exit_area, "exit_area", positive=False)
+    if xp.name == "numpy":
+        _check_time(t)
+        _check_nonnegative(p_ambient, "p_ambient", "ambient pressure [Pa]")
     return schedule.throttle(t, xp) * t_vac - exit_area * p_ambient
 
 
@@ -147,22 +220,36 @@ def mass_flow(t, t_vac: float, isp: float, schedule: ThrottleBucket, xp: Backend
     Parameters
     ----------
     t : float, array or casadi.SX
-        Time [s].
+        Time since lift-off [s] (NumPy: finite and >= 0).
     t_vac : float
-        Vacuum thrust at full throttle [N].
+        Vacuum thrust at full throttle [N], finite and > 0 (a CasADi expression is not checked).
     isp : float
-        Vacuum specific impulse [s].
+        Vacuum specific impulse [s], finite and > 0 (a CasADi expression is not checked).
     schedule : ThrottleBucket
         Throttle schedule tau(t).
     xp : Backend
-        :data:`~lvlib.models.backend.NUMPY` or :data:`~lvlib.models.backend.CASADI`.
+        :data:`~lvlib.models.backend.NUMPY` or :data:`~lvlib.models.backend.CASADI` (symbolic ``t``:
+        not checked).
 
     Returns
     -------
     array or casadi.SX
         Mass flow [kg/s] (negative).
+
+    Raises
+    ------
+    TypeError
+        If ``schedule`` is not a :class:`ThrottleBucket`, ``xp`` not a back-end, or ``t_vac`` /
+        ``isp`` neither a number nor a CasADi expression.
+    ValueError
+        ``t_vac`` or ``isp`` not finite and > 0; with NumPy, a time that is negative or not finite.
     """
     _check_schedule(schedule)
+    check_backend(xp)
+    _check_constant(t_vac, "t_vac", positive=True)
+    _check_constant(isp, "isp", positive=True)
+    if xp.name == "numpy":
+        _check_time(t)
     return -schedule.throttle(t, xp) * t_vac / (G0 * isp)
 
 
@@ -172,22 +259,44 @@ def mass(t, m0: float, t_vac: float, isp: float, schedule: ThrottleBucket, xp: B
     Parameters
     ----------
     t : float, array or casadi.SX
-        Time since lift-off [s], >= 0.
+        Time since lift-off [s]; NumPy: finite, >= 0 and before the burn-out time at which the
+        mass reaches zero (the model has no empty stage).
     m0 : float
-        Lift-off mass [kg].
+        Lift-off mass [kg], finite and > 0 (a CasADi expression is not checked).
     t_vac : float
-        Vacuum thrust at full throttle [N].
+        Vacuum thrust at full throttle [N], finite and > 0 (a CasADi expression is not checked).
     isp : float
-        Vacuum specific impulse [s].
+        Vacuum specific impulse [s], finite and > 0 (a CasADi expression is not checked).
     schedule : ThrottleBucket
         Throttle schedule tau(t).
     xp : Backend
-        :data:`~lvlib.models.backend.NUMPY` or :data:`~lvlib.models.backend.CASADI`.
+        :data:`~lvlib.models.backend.NUMPY` or :data:`~lvlib.models.backend.CASADI` (symbolic ``t``:
+        not checked).
 
     Returns
     -------
     array or casadi.SX
-        Mass [kg].
+        Mass [kg] (NumPy: > 0).
+
+    Raises
+    ------
+    TypeError
+        If ``schedule`` is not a :class:`ThrottleBucket`, ``xp`` not a back-end, or ``m0`` /
+        ``t_vac`` / ``isp`` neither a number nor a CasADi expression.
+    ValueError
+        ``m0``, ``t_vac`` or ``isp`` not finite and > 0; with NumPy, a time that is negative, not
+        finite, or at or after the time at which the mass reaches zero (named in the message).
     """
     _check_schedule(schedule)
-    return m0 - t_vac / (G0 * isp) * schedule.integral(t, xp)
+    check_backend(xp)
+    _check_constant(m0, "m0", positive=True)
+    _check_constant(t_vac, "t_vac", positive=True)
+    _check_constant(isp, "isp", positive=True)
+    numeric = xp.name == "numpy"
+    if numeric:
+        _check_time(t)
+    m = m0 - t_vac / (G0 * isp) * schedule.integral(t, xp)
+    if numeric and not (m > 0 if isinstance(m, float) else (m > 0).all()):
+        raise ValueError(f"t must be in [0, {_burnout_time(m0, t_vac, isp, schedule):.6g}) s: the mass of the "
+                         f"model reaches 0 then, got t up to {float(np.max(t))!r}")
+    return m

@@ -64,7 +64,8 @@ from lvlib.models.backend import CASADI, NUMPY, Backend, check_backend
 from lvlib.models.mass_properties import VehicleLayout, check_layout, default_layout, mass_properties
 from lvlib.models.propulsion import thrust
 from lvlib.models.scenario import Scenario, check_scenario
-from lvlib.models.wind import jet_shape
+from lvlib.models.wind import MAX_PEAK, jet_shape
+from lvlib.util.checks import check_int, check_real
 
 __all__ = [
     "ModalData",
@@ -224,15 +225,16 @@ class State6:
 
     Raises
     ------
+    TypeError
+        If ``n_modes`` is not an integer.
     ValueError
-        If ``n_modes`` is not a non-negative integer.
+        If ``n_modes < 0``.
     """
 
     n_modes: int = 3
 
     def __post_init__(self) -> None:
-        if isinstance(self.n_modes, bool) or not isinstance(self.n_modes, (int, np.integer)) or self.n_modes < 0:
-            raise ValueError(f"n_modes must be a non-negative integer, got {self.n_modes!r}")
+        check_int(self.n_modes, "n_modes", lo=0)
 
     @property
     def size(self) -> int:
@@ -321,8 +323,9 @@ class Perturbation6:
     Raises
     ------
     ValueError
-        A numeric factor that is not finite and > 0, a non-finite offset or wind value, a
-        non-positive wind width, a wind that is not 4 values, per-mode tuples of unequal length.
+        A numeric factor that is not finite and > 0, a non-finite offset or wind value, a wind peak
+        above :data:`lvlib.models.wind.MAX_PEAK` (200 m/s) in magnitude, a negative wind peak altitude,
+        a non-positive wind width, a wind that is not 4 values, per-mode tuples of unequal length.
     TypeError
         A field that is neither a number nor a CasADi expression.
     """
@@ -341,9 +344,12 @@ class Perturbation6:
     def __post_init__(self) -> None:
         def check(name: str, v: object, positive: bool) -> None:
             if _is_number(v):
-                if not np.isfinite(v) or (positive and v <= 0):
-                    raise ValueError(f"Perturbation6: {name} must be finite{' and > 0' if positive else ''}, "
-                                     f"got {v!r}")
+                lo, hi = (0.0, None) if positive else (None, None)
+                if name in ("wind_peak_y", "wind_peak_z"):
+                    lo, hi = -MAX_PEAK, MAX_PEAK
+                elif name == "wind_h_peak":
+                    lo = 0.0
+                check_real(v, f"Perturbation6: {name}", lo=lo, hi=hi, lo_open=positive, hi_open=hi is None)
             elif not hasattr(v, "is_symbolic") and type(v).__module__.split(".")[0] != "casadi":
                 raise TypeError(f"Perturbation6: {name} must be a number or a CasADi expression, got "
                                 f"{type(v).__name__}")

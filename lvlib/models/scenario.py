@@ -13,6 +13,7 @@ from lvlib.models.aerodynamics import AeroTable, default_aero_table
 from lvlib.models.atmosphere import G0
 from lvlib.models.propulsion import ThrottleBucket
 from lvlib.models.wind import NO_WIND, WindProfile, wind_case
+from lvlib.util.checks import check_real
 
 __all__ = ["Vehicle", "Mission", "Scenario", "default_scenario", "assumptions", "Assumption", "check_scenario"]
 
@@ -39,15 +40,20 @@ class Vehicle:
         Predetermined throttle schedule (assumed).
     aero : AeroTable
         Aerodynamic tables (assumed).
-    l_cp, l_cg : float
-        Centre of pressure ahead of / gimbal behind the centre of mass [m] (6-DOF only).
-    inertia : tuple of 3 float
-        Principal moments of inertia (I_xx, I_yy, I_zz) [kg m^2] at lift-off (6-DOF only).
+
+    Notes
+    -----
+    The 6-DOF model takes its mass properties, centre of pressure and gimbal station from
+    :class:`lvlib.models.mass_properties.VehicleLayout`, not from here.
 
     Raises
     ------
+    TypeError
+        A scalar that is not a real number, ``throttle`` not a :class:`ThrottleBucket`, ``aero`` not
+        an :class:`AeroTable`.
     ValueError
-        Non-positive or non-finite values, or a sea-level thrust below the lift-off weight.
+        ``m0``, ``t_vac``, ``isp`` or ``s_ref`` not finite and > 0, ``exit_area`` not finite and >= 0,
+        or a sea-level thrust ``t_vac - exit_area p0`` not above the lift-off weight ``m0 g0``.
     """
 
     m0: float = 200_000.0
@@ -58,19 +64,17 @@ class Vehicle:
     throttle: ThrottleBucket = field(
         default_factory=lambda: ThrottleBucket(level=0.955, t_down=35.0, t_up=75.0, ramp=8.0))
     aero: AeroTable = field(default_factory=default_aero_table)
-    l_cp: float = 8.0
-    l_cg: float = 12.0
-    inertia: tuple[float, float, float] = (2.0e5, 1.2e7, 1.2e7)
 
     def __post_init__(self):
-        for name in ("m0", "t_vac", "isp", "s_ref", "l_cg"):
-            v = getattr(self, name)
-            if not (np.isfinite(v) and v > 0):
-                raise ValueError(f"Vehicle: {name} must be positive and finite, got {v!r}")
-        if not (np.isfinite(self.exit_area) and self.exit_area >= 0):
-            raise ValueError("Vehicle: exit_area must be non-negative")
+        for name in ("m0", "t_vac", "isp", "s_ref"):
+            check_real(getattr(self, name), f"Vehicle: {name}", lo=0.0, lo_open=True, hi_open=True)
+        check_real(self.exit_area, "Vehicle: exit_area", lo=0.0, hi_open=True)
+        for name, cls, what in (("throttle", ThrottleBucket, "a ThrottleBucket"), ("aero", AeroTable, "an AeroTable")):
+            if not isinstance(getattr(self, name), cls):
+                raise TypeError(f"Vehicle: {name} must be {what}, got {type(getattr(self, name)).__name__}")
         if self.t_vac - self.exit_area * 101_325.0 <= self.m0 * G0:
-            raise ValueError("Vehicle: sea-level thrust does not exceed the lift-off weight")
+            raise ValueError(f"Vehicle: sea-level thrust {self.t_vac - self.exit_area * 101_325.0:.6g} N does not "
+                             f"exceed the lift-off weight m0 g0 = {self.m0 * G0:.6g} N")
 
 
 @dataclass(frozen=True)
@@ -96,8 +100,16 @@ class Mission:
 
     Raises
     ------
+    TypeError
+        A value that is not a real number (``r_f``, ``v_f``: not a sequence of 3 real numbers).
     ValueError
-        Non-finite values or not 0 < t_vertical < t_f.
+        A non-finite value, not ``0 < t_vertical < t_f``, ``r_f`` or ``v_f`` without exactly 3
+        components, ``qalpha_max <= 0``, ``theta0_max`` outside (0, pi/2) or ``g <= 0``.
+
+    Notes
+    -----
+    ``r_f`` and ``v_f`` are stored as tuples of 3 floats (a list or an array is converted), so that
+    a :class:`Scenario` stays hashable.
     """
 
     t_vertical: float = 10.0
@@ -109,11 +121,23 @@ class Mission:
     g: float = G0
 
     def __post_init__(self):
-        vals = (self.t_vertical, self.t_f, *self.r_f, *self.v_f, self.qalpha_max, self.g)
-        if not all(np.isfinite(v) for v in vals):
-            raise ValueError("Mission: all values must be finite")
-        if not (0.0 < self.t_vertical < self.t_f):
-            raise ValueError("Mission: need 0 < t_vertical < t_f")
+        t0 = check_real(self.t_vertical, "Mission: t_vertical")
+        tf = check_real(self.t_f, "Mission: t_f")
+        if not (0.0 < t0 < tf):
+            raise ValueError(f"Mission: need 0 < t_vertical < t_f, got t_vertical = {self.t_vertical!r}, "
+                             f"t_f = {self.t_f!r}")
+        for name, what in (("r_f", "position (X, Y, Z) [m]"), ("v_f", "velocity (X', Y', Z') [m/s]")):
+            value = getattr(self, name)
+            if isinstance(value, (str, bytes)) or not hasattr(value, "__len__"):
+                raise TypeError(f"Mission: {name} must be a sequence of 3 real numbers (final {what}), "
+                                f"got {type(value).__name__}")
+            if len(value) != 3:
+                raise ValueError(f"Mission: {name} must have 3 components (final {what}), got {len(value)}")
+            comps = tuple(check_real(c, f"Mission: {name}[{i}]") for i, c in enumerate(value))
+            object.__setattr__(self, name, comps)
+        check_real(self.qalpha_max, "Mission: qalpha_max", lo=0.0, lo_open=True, hi_open=True)
+        check_real(self.theta0_max, "Mission: theta0_max", lo=0.0, hi=np.pi / 2, lo_open=True, hi_open=True)
+        check_real(self.g, "Mission: g", lo=0.0, lo_open=True, hi_open=True)
 
 
 @dataclass(frozen=True)
@@ -290,7 +314,4 @@ def assumptions() -> list[Assumption]:
         Assumption("wind peak altitude", "11.0", "km", "jet-stream altitude of design wind profiles", ""),
         Assumption("wind profile width", "4.0", "km", "Gaussian bump, standard deviation", ""),
         Assumption("reference wind peak", "-30", "m/s", "mid-range of the dissertation's sweep 10/-10/-30/-50", ""),
-        Assumption("l_cp, l_cg", f"{v.l_cp:.0f}, {v.l_cg:.0f}", "m", "typical of a 40 m launcher (6-DOF only)", ""),
-        Assumption("I_xx, I_yy = I_zz", f"{v.inertia[0]:.1e}, {v.inertia[1]:.1e}", "kg m^2",
-                   "uniform 40 m x 3.5 m cylinder of 200 t (6-DOF only)", ""),
     ]

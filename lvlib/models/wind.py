@@ -12,8 +12,16 @@ from dataclasses import dataclass
 import numpy as np
 
 from lvlib.models.backend import NUMPY, Backend, check_backend
+from lvlib.util.checks import check_real
 
-__all__ = ["WindProfile", "NO_WIND", "wind_case", "WIND_CASES", "REFERENCE_PEAK", "jet_shape"]
+__all__ = ["WindProfile", "NO_WIND", "wind_case", "WIND_CASES", "REFERENCE_PEAK", "MAX_PEAK", "jet_shape"]
+
+#: largest allowed |peak| of a wind component [m/s]: twice the strongest jet streams observed (about
+#: 100 m/s, which design wind profiles for launch vehicles envelope); the book's winds are at most
+#: 60 m/s (the campaign's dispersion: up to twice the reference peak of 30 m/s).  A larger value is a
+#: unit or order-of-magnitude mistake, not a wind.
+MAX_PEAK = 200.0
+_INF = float("inf")
 
 
 def jet_shape(h, h_peak, width, xp: Backend = NUMPY):
@@ -30,7 +38,8 @@ def jet_shape(h, h_peak, width, xp: Backend = NUMPY):
     h_peak : float or casadi.SX
         Altitude of the peak [m].
     width : float or casadi.SX
-        Standard deviation of the bump in altitude [m] (> 0; not checked here).
+        Standard deviation of the bump in altitude [m], > 0 (a number is checked, a CasADi
+        expression is not).
     xp : Backend
         :data:`~lvlib.models.backend.NUMPY` or :data:`~lvlib.models.backend.CASADI`.
 
@@ -38,8 +47,22 @@ def jet_shape(h, h_peak, width, xp: Backend = NUMPY):
     -------
     array or casadi.SX
         The shape factor.
+
+    Raises
+    ------
+    TypeError
+        If ``xp`` is not a back-end.
+    ValueError
+        If ``width`` is a number (or array) that is not finite and > 0.
     """
     check_backend(xp)
+    if isinstance(width, float):          # the common case: compared without a NumPy call
+        bad = not 0.0 < width < _INF
+    else:                                 # other numbers and arrays are checked, CasADi symbols are not
+        bad = isinstance(width, (int, np.integer, np.ndarray)) and not np.all((width > 0) & (width < _INF))
+    if bad:
+        raise ValueError(f"width must be finite and > 0 [m] (the jet's standard deviation in altitude), "
+                         f"got {width!r}")
     return xp.exp(-0.5 * ((h - h_peak) / width) ** 2)
 
 
@@ -55,6 +78,14 @@ class WindProfile:
         Altitude of the peak [m].
     width : float
         Standard deviation of the bump in altitude [m], > 0.
+
+    Raises
+    ------
+    TypeError
+        A field that is not a real number.
+    ValueError
+        A non-finite field, a peak with ``|peak| > MAX_PEAK`` (200 m/s, see :data:`MAX_PEAK`),
+        ``h_peak < 0`` or ``width <= 0``.
     """
 
     peak_y: float = 0.0
@@ -63,11 +94,10 @@ class WindProfile:
     width: float = 4_000.0
 
     def __post_init__(self):
-        vals = (self.peak_y, self.peak_z, self.h_peak, self.width)
-        if not all(np.isfinite(v) for v in vals):
-            raise ValueError("WindProfile: parameters must be finite")
-        if self.width <= 0.0:
-            raise ValueError("WindProfile: width must be positive")
+        for name in ("peak_y", "peak_z"):
+            check_real(getattr(self, name), f"WindProfile: {name}", lo=-MAX_PEAK, hi=MAX_PEAK)
+        check_real(self.h_peak, "WindProfile: h_peak", lo=0.0, hi_open=True)
+        check_real(self.width, "WindProfile: width", lo=0.0, lo_open=True, hi_open=True)
 
     @property
     def is_calm(self) -> bool:
@@ -147,7 +177,8 @@ def wind_case(case: int, peak: float = REFERENCE_PEAK) -> WindProfile:
     case : {1, 2, 3, 4}
         1 no wind, 2 Z (in-plane) wind, 3 Y (cross) wind, 4 both.
     peak : float
-        Peak speed of each active component [m/s].
+        Peak speed of each active component [m/s], ``|peak| <= MAX_PEAK`` (200 m/s: twice the
+        strongest jet streams, about 100 m/s; see :data:`MAX_PEAK`).
 
     Returns
     -------
@@ -156,13 +187,14 @@ def wind_case(case: int, peak: float = REFERENCE_PEAK) -> WindProfile:
 
     Raises
     ------
+    TypeError
+        If ``peak`` is not a real number.
     ValueError
-        If ``case`` is not 1, 2, 3 or 4.
+        If ``case`` is not 1, 2, 3 or 4, or ``peak`` is not finite or ``|peak| > MAX_PEAK``.
     """
     if isinstance(case, bool) or case not in WIND_CASES:
         raise ValueError(f"case: wind case must be 1, 2, 3 or 4, got {case!r}")
-    if not np.isfinite(peak):
-        raise ValueError(f"peak: must be finite, got {peak!r}")
+    check_real(peak, "peak", lo=-MAX_PEAK, hi=MAX_PEAK)
     py = peak if case in (3, 4) else 0.0
     pz = peak if case in (2, 4) else 0.0
     return WindProfile(peak_y=py, peak_z=pz)
