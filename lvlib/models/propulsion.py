@@ -297,6 +297,10 @@ def mass(t, m0: float, t_vac: float, isp: float, schedule: ThrottleBucket, xp: B
         _check_time(t)
     m = m0 - t_vac / (G0 * isp) * schedule.integral(t, xp)
     if numeric and not (m > 0 if isinstance(m, float) else (m > 0).all()):
-        raise ValueError(f"t must be in [0, {_burnout_time(m0, t_vac, isp, schedule):.6g}) s: the mass of the "
-                         f"model reaches 0 then, got t up to {float(np.max(t))!r}")
+        try:
+            end = f"{_burnout_time(float(m0), float(t_vac), float(isp), schedule):.6g}"
+        except (TypeError, ValueError):      # array-valued constants: no single burn-out time
+            end = "t_burnout"
+        raise ValueError(f"t must be in [0, {end}) s: the mass of the model reaches 0 then, "
+                         f"got t up to {float(np.max(t))!r}")
     return m

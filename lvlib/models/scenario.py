@@ -41,11 +41,6 @@ class Vehicle:
     aero : AeroTable
         Aerodynamic tables (assumed).
 
-    Notes
-    -----
-    The 6-DOF model takes its mass properties, centre of pressure and gimbal station from
-    :class:`lvlib.models.mass_properties.VehicleLayout`, not from here.
-
     Raises
     ------
     TypeError
@@ -54,6 +49,11 @@ class Vehicle:
     ValueError
         ``m0``, ``t_vac``, ``isp`` or ``s_ref`` not finite and > 0, ``exit_area`` not finite and >= 0,
         or a sea-level thrust ``t_vac - exit_area p0`` not above the lift-off weight ``m0 g0``.
+
+    Notes
+    -----
+    The 6-DOF model takes its mass properties, centre of pressure and gimbal station from
+    :class:`lvlib.models.mass_properties.VehicleLayout`, not from here.
     """
 
     m0: float = 200_000.0
@@ -128,11 +128,15 @@ class Mission:
                              f"t_f = {self.t_f!r}")
         for name, what in (("r_f", "position (X, Y, Z) [m]"), ("v_f", "velocity (X', Y', Z') [m/s]")):
             value = getattr(self, name)
-            if isinstance(value, (str, bytes)) or not hasattr(value, "__len__"):
+            try:
+                n = None if isinstance(value, (str, bytes)) else len(value)
+            except TypeError:          # a number, a 0-d array, None ...
+                n = None
+            if n is None:
                 raise TypeError(f"Mission: {name} must be a sequence of 3 real numbers (final {what}), "
                                 f"got {type(value).__name__}")
-            if len(value) != 3:
-                raise ValueError(f"Mission: {name} must have 3 components (final {what}), got {len(value)}")
+            if n != 3:
+                raise ValueError(f"Mission: {name} must have 3 components (final {what}), got {n}")
             comps = tuple(check_real(c, f"Mission: {name}[{i}]") for i, c in enumerate(value))
             object.__setattr__(self, name, comps)
         check_real(self.qalpha_max, "Mission: qalpha_max", lo=0.0, lo_open=True, hi_open=True)
