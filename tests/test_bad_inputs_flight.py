@@ -48,6 +48,7 @@ def _with(i, v):
 
 
 F = "lvlib.flight."
+TR = "lvlib.trajectory.result."
 CASES = [
     # one call to a simulator
     Bad(F + "assembly.flight_simulator", lambda: lf.flight_simulator("case 4", G, K1), "scenario", TypeError),
@@ -76,9 +77,10 @@ CASES = [
         label="empty"),
     Bad(F + "params.check_param_matrix", lambda: lf.check_param_matrix("x"), "params", TypeError, label="type"),
     # command
-    Bad(F + "plan.check_guidance", lambda: lf.check_guidance(None, 10.0, 125.0), "missing", TypeError),
-    Bad(F + "plan.check_guidance", lambda: lf.check_guidance(_bad_guidance(), 10.0, 125.0), "theta", label="nan"),
-    Bad(F + "plan.check_guidance", lambda: lf.check_guidance(G, 10.0, 130.0), "cover", label="span"),
+    # lvlib.flight.check_guidance is lvlib.trajectory.check_guidance (one rule with the 3-DOF re-integration)
+    Bad(TR + "check_guidance", lambda: lf.check_guidance(None, 10.0, 125.0), "missing", TypeError),
+    Bad(TR + "check_guidance", lambda: lf.check_guidance(_bad_guidance(), 10.0, 125.0), "theta", label="nan"),
+    Bad(TR + "check_guidance", lambda: lf.check_guidance(G, 10.0, 130.0), "cover", label="span"),
     Bad(F + "plan.command_plan", lambda: lf.command_plan(SC, None, 0.005), "guidance", TypeError),
     Bad(F + "plan.command_plan", lambda: lf.command_plan(SC, _bad_guidance(), 0.005), "theta", label="nan"),
     Bad(F + "plan.command_plan", lambda: lf.command_plan(SC, G, 0.005, t_end=200.0), "t_end", label="t_end"),

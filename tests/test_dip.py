@@ -62,9 +62,9 @@ def test_dip_rejects_bad_node_counts(sc1, n):
 
 
 def test_dip_rejects_bad_input(sc1):
-    with pytest.raises(ValueError, match=r"DIPOptions: step must be positive and finite"):
+    with pytest.raises(ValueError, match=r"DIPOptions: step must be in \(0, inf\]"):
         DIPOptions(step=0.0)
-    with pytest.raises(ValueError, match=r"DIPOptions: step must be positive and finite"):
+    with pytest.raises(ValueError, match=r"DIPOptions: step must be finite"):
         DIPOptions(step=float("nan"))
     with pytest.raises(ValueError, match=r"guess must be two arrays of length 5"):
         solve_dip(sc1, 5, guess=(np.zeros(4), np.zeros(5)))

@@ -92,13 +92,13 @@ def test_psm_rejects_bad_node_counts(sc1, n):
 
 
 def test_psm_rejects_bad_input(sc1):
-    with pytest.raises(ValueError, match=r"PSMOptions: vdot_tol must be positive and finite"):
+    with pytest.raises(ValueError, match=r"PSMOptions: vdot_tol must be in \(0, inf\]"):
         PSMOptions(vdot_tol=0.0)
-    with pytest.raises(ValueError, match=r"PSMOptions: unknown inversion 'acos'"):
+    with pytest.raises(ValueError, match=r"PSMOptions: inversion must be one of 'direction', 'asin', got 'acos'"):
         PSMOptions(inversion="acos")
-    with pytest.raises(ValueError, match=r"PSMOptions: unknown interpolation 'spline'"):
+    with pytest.raises(ValueError, match=r"PSMOptions: interpolation must be one of .*, got 'spline'"):
         PSMOptions(interpolation="spline")
-    with pytest.raises(ValueError, match=r"PSMOptions: asin_clip must lie in \(0, 1\)"):
+    with pytest.raises(ValueError, match=r"PSMOptions: asin_clip must be in \(0, 1\)"):
         PSMOptions(inversion="asin", asin_clip=1.0)
     with pytest.raises(ValueError, match=r"guess must be a finite \(5, 3\) array of positions"):
         solve_psm(sc1, 5, guess=np.zeros((4, 3)))

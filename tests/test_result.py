@@ -94,8 +94,11 @@ def test_rk4_reintegration_agrees_with_the_adaptive_integrator(turn):
     """Two independent integrators of eq. 3.18 (fixed-step RK4, adaptive DOP853) fly the same guidance to
     the same end state; RK4 converges towards it as the step shrinks."""
     sc, tk, (r, v, th, ps) = turn
-    # a smooth guidance with a yaw manoeuvre, so that all three axes are exercised
-    g = Guidance(tk[::2], th[::2], 0.02 * np.sin((tk[::2] - sc.t0) / 20.0), kind="lagrange")
+    # a smooth guidance with a yaw manoeuvre, so that all three axes are exercised; its 12 nodes span the
+    # turn [t_0, t_f] (a guidance is flown only over the interval it covers: lvlib.trajectory.check_guidance)
+    t12 = np.linspace(sc.t0, sc.tf, 12)
+    th12 = np.interp(t12, tk, th)
+    g = Guidance(t12, th12, 0.02 * np.sin((t12 - sc.t0) / 20.0), kind="lagrange")
     ad = reintegrate(sc, g, method="adaptive")
     err = {}
     for dt in (0.4, 0.05):
@@ -106,5 +109,5 @@ def test_rk4_reintegration_agrees_with_the_adaptive_integrator(turn):
         assert rk.cost == pytest.approx(ad.cost, abs=0.5)                     # [Pa rad]
     assert err[0.4] < 0.1 and err[0.05] < 0.01                                # [m] after 115 s and ~57 km
     # the flights differ from a different guidance by far more: the agreement is not trivial
-    other = reintegrate(sc, Guidance(tk[::2], th[::2] * 1.01, np.zeros(len(tk[::2])), kind="lagrange"))
+    other = reintegrate(sc, Guidance(t12, th12 * 1.01, np.zeros(len(t12)), kind="lagrange"))
     assert np.max(np.abs(other.flight.r[-1] - ad.flight.r[-1])) > 100.0

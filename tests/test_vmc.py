@@ -100,11 +100,11 @@ def test_bad_input_raises(sc1):
     object.__setattr__(bad, "peak_y", float("nan"))
     with pytest.raises(ValueError, match="wind"):
         VMCProblem(sc1.with_wind(bad), 6)
-    with pytest.raises(ValueError, match=r"VMCOptions: vdot_tol must be positive"):
+    with pytest.raises(ValueError, match=r"VMCOptions: vdot_tol must be in \(0, inf\]"):
         VMCOptions(vdot_tol=0.0)
     with pytest.raises(ValueError, match=r"VMCOptions: need finite v_bounds with lo < 1 < hi"):
         VMCOptions(v_bounds=(1.2, 3.0))
-    with pytest.raises(ValueError, match=r"VMCOptions: asin_clip must lie in \(0, 1\)"):
+    with pytest.raises(ValueError, match=r"VMCOptions: asin_clip must be in \(0, 1\)"):
         VMCOptions(asin_clip=1.0)
 
 
@@ -173,5 +173,5 @@ def test_sqp_nonfinite_iterate_is_a_failure_not_the_start_point():
     assert "non-finite" in r.message and "not a solution" in r.message
     # what is returned is a point where the model is finite (the last such iterate), flagged as a failure
     assert 0.0 < float(r.z[0]) <= 1.0 and np.isfinite(r.f) and r.f == pytest.approx(np.log(r.z[0]))
-    with pytest.raises(ValueError, match=r"SQPOptions: maxiter must be a positive integer"):
+    with pytest.raises(ValueError, match=r"SQPOptions: maxiter must be an integer in \[1, inf\]"):
         SQPOptions(maxiter=0)

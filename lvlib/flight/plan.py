@@ -33,51 +33,15 @@ from lvlib.models.dynamics import FlightState3
 from lvlib.models.scenario import Scenario, check_scenario
 from lvlib.scheduling.discrete import check_dt
 from lvlib.scheduling.plant import ascent_flight
-from lvlib.trajectory.result import Guidance, package_result, reintegrate
+from lvlib.trajectory.result import Guidance, check_guidance, package_result, reintegrate
 
 __all__ = ["BLEND_SPEED", "CommandPlan", "command_plan", "planned_flight", "check_guidance", "body_axis_attitude"]
 
 #: Planned inertial speed [m/s] at which the wind has half its weight in the frame of the attitude loop.
 BLEND_SPEED: float = 30.0
 
-
-def check_guidance(guidance: object, t0: float, t_end: float, name: str = "guidance") -> Guidance:
-    """Return a guidance after checking that it is finite and covers the turn ``[t0, t_end]``.
-
-    Parameters
-    ----------
-    guidance : object
-        Candidate :class:`lvlib.trajectory.Guidance`.
-    t0, t_end : float
-        Start of the turn and end of the flight [s].
-    name : str
-        Argument name for the messages.
-
-    Returns
-    -------
-    Guidance
-        ``guidance`` itself.
-
-    Raises
-    ------
-    TypeError
-        If ``guidance`` is missing (None) or not a Guidance.
-    ValueError
-        Non-finite node times or commands (a Guidance's arrays can be changed in place), or nodes that
-        do not cover ``[t0, t_end]`` (the guidance would be held constant outside them).
-    """
-    if guidance is None:
-        raise TypeError(f"{name} is missing: give the lvlib.trajectory.Guidance to fly")
-    if not isinstance(guidance, Guidance):
-        raise TypeError(f"{name} must be a lvlib.trajectory.Guidance, got {type(guidance).__name__}")
-    tn = np.asarray(guidance.t_nodes, dtype=float)
-    for k, a in (("t_nodes", tn), ("theta", guidance.theta), ("psi", guidance.psi)):
-        if not np.all(np.isfinite(np.asarray(a, dtype=float))):
-            raise ValueError(f"{name}: {k} must be finite")
-    if tn[0] > t0 + 1e-9 or tn[-1] < t_end - 1e-9:
-        raise ValueError(f"{name}: nodes span [{tn[0]:g}, {tn[-1]:g}] s, which does not cover the turn "
-                         f"[{t0:g}, {t_end:g}] s")
-    return guidance
+# check_guidance (in __all__) is lvlib.trajectory.check_guidance: one rule for the guidance flown in 3-DOF
+# (lvlib.trajectory.reintegrate) and in the closed loop (command_plan, planned_flight)
 
 
 def body_axis_attitude(r: np.ndarray, v: np.ndarray, wind: np.ndarray, blend_speed: float = BLEND_SPEED

@@ -13,8 +13,8 @@ status), judged by one success rule after re-integration (:meth:`TrajectoryProbl
 - :func:`solve_reference`                full-space collocation + IPOPT, the bar (:mod:`lvlib.trajectory.reference`)
 
 Shared pieces: :mod:`lvlib.trajectory.problem` (the problem, the success rule, how each method imposes
-each constraint), :mod:`lvlib.trajectory.result` (result type, packaging, re-integration, terminal
-tolerances), :mod:`lvlib.trajectory.boundary` (boundary conditions, cubic prey),
+each constraint), :mod:`lvlib.trajectory.result` (result type, packaging, re-integration, the check of a guidance
+to fly, terminal tolerances), :mod:`lvlib.trajectory.boundary` (boundary conditions, cubic prey),
 :mod:`lvlib.trajectory.guess` (initial guesses), :mod:`lvlib.trajectory.lgl` (LGL nodes, weights,
 differentiation), :mod:`lvlib.trajectory.sqp` (the one SLSQP wrapper), :mod:`lvlib.trajectory.scaling`
 (the NLPs' scaling constants).
@@ -51,11 +51,13 @@ from lvlib.trajectory.reference import (
     warm_start_guess,
 )
 from lvlib.trajectory.result import (
+    MIN_REINTEGRATION_STEPS,
     TERMINAL_POS_TOL,
     TERMINAL_VEL_TOL,
     Guidance,
     Reintegration,
     TrajectoryResult,
+    check_guidance,
     guidance_kinks,
     package_result,
     reintegrate,
@@ -72,8 +74,8 @@ __all__ = [
     "solve_vmc", "solve_svmc", "solve_dip", "solve_psm", "solve_reference",
     "VMCOptions", "CorrectionOptions", "DIPOptions", "PSMOptions", "ReferenceOptions", "SQPOptions",
     # the result type
-    "TrajectoryResult", "Guidance", "Reintegration", "reintegrate", "package_result",
-    "TERMINAL_POS_TOL", "TERMINAL_VEL_TOL",
+    "TrajectoryResult", "Guidance", "Reintegration", "reintegrate", "package_result", "check_guidance",
+    "TERMINAL_POS_TOL", "TERMINAL_VEL_TOL", "MIN_REINTEGRATION_STEPS",
     # building blocks
     "VMCProblem", "VMCSolution", "Subspace", "end_elimination", "CorrectionQP", "svmc_from_problem",
     "build_dip_nlp", "build_psm_nlp", "node_derivatives", "warm_start_guess",

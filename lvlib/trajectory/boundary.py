@@ -14,6 +14,7 @@ import numpy as np
 
 from lvlib.models.dynamics import initial_state
 from lvlib.models.scenario import Scenario, check_scenario
+from lvlib.util.checks import check_real
 
 __all__ = ["Boundary", "hermite_prey", "check_n_nodes", "check_time_grid"]
 
@@ -34,6 +35,8 @@ class Boundary:
 
     Raises
     ------
+    TypeError
+        ``t0`` or ``tf`` not a real number.
     ValueError
         Non-finite values, ``tf <= t0``, a vector without 3 components or ``v0 = 0``.
     """
@@ -46,8 +49,8 @@ class Boundary:
     vf: np.ndarray
 
     def __post_init__(self):
-        if not (np.isfinite(self.t0) and np.isfinite(self.tf)):
-            raise ValueError("Boundary: t0 and tf must be finite")
+        check_real(self.t0, "Boundary: t0")
+        check_real(self.tf, "Boundary: tf")
         if self.tf <= self.t0:
             raise ValueError(f"Boundary: need tf > t0, got t0={self.t0}, tf={self.tf}")
         for name in ("r0", "v0", "rf", "vf"):
@@ -103,7 +106,9 @@ def hermite_prey(bc: Boundary, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     bc : Boundary
         Times, positions and velocities at both ends.
     t : array_like, shape (n,)
-        Times [s] (usually within [t0, tf]).
+        Times [s], finite, within ``[t0, tf]`` (to 1e-9 of ``max(|t0|, |tf|)``, the rounding of computed
+        node times): the prey is a curve between the boundary conditions, every caller evaluates it
+        there, and outside them the cubic would extrapolate.
 
     Returns
     -------
@@ -113,12 +118,23 @@ def hermite_prey(bc: Boundary, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         [m/s]; equals ``v0`` at t0 and ``vf`` at tf.
     acceleration : numpy.ndarray, shape (n, 3)
         [m/s^2] (linear in time).
+
+    Raises
+    ------
+    TypeError
+        If ``bc`` is not a Boundary.
+    ValueError
+        If ``t`` is not a finite 1-D array of times within ``[t0, tf]``.
     """
     if not isinstance(bc, Boundary):
         raise TypeError(f"bc: expected a Boundary, got {type(bc).__name__}")
     t = np.atleast_1d(np.asarray(t, float))
     if t.ndim != 1 or not np.all(np.isfinite(t)):
         raise ValueError("t: expected a finite 1-D array of times")
+    tol = 1e-9 * max(abs(bc.t0), abs(bc.tf))
+    if t.size and (t.min() < bc.t0 - tol or t.max() > bc.tf + tol):
+        raise ValueError(f"t: times in [{t.min():g}, {t.max():g}] s leave the boundary interval "
+                         f"[{bc.t0:g}, {bc.tf:g}] s (the cubic prey is not extrapolated)")
     T = bc.tf - bc.t0
     s = (t - bc.t0) / T
     s = s[:, None]

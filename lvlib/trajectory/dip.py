@@ -38,6 +38,7 @@ from lvlib.trajectory.problem import TrajectoryProblem, as_problem
 from lvlib.trajectory.result import Guidance, TrajectoryResult, package_result
 from lvlib.trajectory.scaling import ANGLE_LIMIT, LOAD_SCALE, STATE_SCALE
 from lvlib.trajectory.sqp import NLP, SQPOptions
+from lvlib.util.checks import check_bool, check_real
 
 __all__ = ["DIPOptions", "solve_dip", "build_dip_nlp"]
 
@@ -59,6 +60,8 @@ class DIPOptions:
 
     Raises
     ------
+    TypeError
+        ``step`` not a real number, ``reintegrate`` not a bool or ``sqp`` not an SQPOptions.
     ValueError
         A non-positive or non-finite ``step``.
     """
@@ -68,8 +71,8 @@ class DIPOptions:
     sqp: SQPOptions = field(default_factory=SQPOptions)
 
     def __post_init__(self):
-        if not (np.isfinite(self.step) and self.step > 0):
-            raise ValueError("DIPOptions: step must be positive and finite")
+        check_real(self.step, "DIPOptions: step", lo=0.0, lo_open=True)
+        check_bool(self.reintegrate, "DIPOptions: reintegrate")
         if not isinstance(self.sqp, SQPOptions):
             raise TypeError(f"DIPOptions: sqp must be an SQPOptions, got {type(self.sqp).__name__}")
 

@@ -16,6 +16,7 @@ from lvlib.models.dynamics import evaluate3, initial_state, rhs3_function
 from lvlib.models.scenario import Scenario, check_scenario
 from lvlib.trajectory.boundary import check_time_grid
 from lvlib.trajectory.result import rk4_step
+from lvlib.util.checks import check_real
 
 __all__ = ["gravity_turn", "downrange_gravity_turn", "linear_guidance"]
 
@@ -52,17 +53,20 @@ def gravity_turn(sc: Scenario, tk, kick: float, kick_duration: float = 10.0, sub
 
     Raises
     ------
+    TypeError
+        If ``sc`` is not a Scenario, or ``kick``, ``kick_duration`` or ``yaw_amplitude`` is not a real number.
     ValueError
-        If the flight leaves the model's range.
+        If ``tk`` is not a finite increasing grid, ``kick`` is not finite, ``kick_duration`` not finite and
+        > 0, ``substeps`` not an integer >= 1, ``|yaw_amplitude|`` not below 90 deg, or the flight leaves
+        the model's range.
     """
     check_scenario(sc)
     tk = check_time_grid(tk, "tk")
-    if not (np.isfinite(kick) and np.isfinite(kick_duration) and kick_duration > 0):
-        raise ValueError("kick, kick_duration: need a finite kick and a positive kick_duration")
+    check_real(kick, "kick")
+    check_real(kick_duration, "kick_duration", lo=0.0, lo_open=True)
     if isinstance(substeps, bool) or not isinstance(substeps, (int, np.integer)) or substeps < 1:
         raise ValueError(f"substeps: must be a positive integer, got {substeps!r}")
-    if not (np.isfinite(yaw_amplitude) and abs(yaw_amplitude) < np.pi / 2):
-        raise ValueError(f"yaw_amplitude: must be finite and below 90 deg, got {yaw_amplitude!r}")
+    check_real(yaw_amplitude, "yaw_amplitude", lo=-np.pi / 2, hi=np.pi / 2, lo_open=True, hi_open=True)
     t0, span = tk[0], tk[-1] - tk[0]
 
     def yaw(t):
@@ -136,15 +140,27 @@ def linear_guidance(sc: Scenario, t_nodes) -> tuple[np.ndarray, np.ndarray]:
     sc : Scenario
         The mission (its final velocity sets the final direction).
     t_nodes : array_like, shape (n,)
-        Node times [s], increasing.
+        Node times [s], strictly increasing, within the turn ``[t_0, t_f]`` (to 1e-9 of
+        ``max(|t_0|, |t_f|)``); the ramp runs from the first node to the last (DIP's nodes span the turn).
 
     Returns
     -------
     theta, psi : numpy.ndarray, shape (n,)
         Commands [rad]; at the last node the body axis points along v_f.
+
+    Raises
+    ------
+    TypeError
+        If ``sc`` is not a Scenario.
+    ValueError
+        If ``t_nodes`` is not a finite, strictly increasing grid of >= 2 times within ``[t_0, t_f]``.
     """
     t = check_time_grid(t_nodes, "t_nodes")
     vf = check_scenario(sc).v_f
+    t0, tf = float(sc.t0), float(sc.tf)
+    tol = 1e-9 * max(abs(t0), abs(tf))
+    if t[0] < t0 - tol or t[-1] > tf + tol:
+        raise ValueError(f"t_nodes: nodes span [{t[0]:g}, {t[-1]:g}] s, outside the turn [{t0:g}, {tf:g}] s")
     th_f = float(np.arcsin(np.clip(-vf[2] / np.linalg.norm(vf), -1, 1)))
     ps_f = float(np.arctan2(vf[1], vf[0]))
     a = (t - t[0]) / (t[-1] - t[0])

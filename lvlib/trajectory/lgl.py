@@ -198,21 +198,34 @@ def time_nodes(order: int, t0: float, tf: float) -> np.ndarray:
 def tau_of_t(t, t0: float, tf: float):
     """Scaled time ``tau = (2 t - t_f - t_0) / (t_f - t_0)`` (eq. 3.13).
 
+    The map is affine and defined for every time: a time outside ``[t0, tf]`` gives the ``tau`` outside
+    ``[-1, 1]`` of the same line (e.g. ``tau = 3`` at ``t = tf + (tf - t0)``), not an error and not a
+    clipped value.  Whether such a ``tau`` means anything (an extrapolation of a polynomial on the LGL
+    nodes) is the caller's business.
+
     Parameters
     ----------
     t : array_like
-        Times [s].
+        Times [s], finite (any value: see above).
     t0, tf : float
-        Interval [s].
+        Interval [s], finite, ``t0 < tf``.
 
     Returns
     -------
     numpy.ndarray
-        tau, in [-1, 1] for t in [t0, tf].
+        tau, in [-1, 1] for t in [t0, tf], outside it for t outside.
+
+    Raises
+    ------
+    ValueError
+        If the interval is empty or not finite, or ``t`` is not finite.
     """
     if not (np.isfinite(t0) and np.isfinite(tf)) or tf <= t0:
         raise ValueError(f"t0, tf: need finite t0 < tf, got t0={t0!r}, tf={tf!r}")
-    return (2.0 * np.asarray(t, float) - tf - t0) / (tf - t0)
+    tt = np.asarray(t, float)
+    if not np.all(np.isfinite(tt)):
+        raise ValueError("t: the times must be finite")
+    return (2.0 * tt - tf - t0) / (tf - t0)
 
 
 def barycentric_weights(x) -> np.ndarray:
@@ -231,11 +244,13 @@ def barycentric_weights(x) -> np.ndarray:
     Raises
     ------
     ValueError
-        Empty, not 1-D, or repeated nodes.
+        Empty, not 1-D, not finite, or repeated nodes.
     """
     x = np.asarray(x, float)
     if x.ndim != 1 or len(x) < 1:
         raise ValueError("x: the nodes must be a non-empty 1-D array")
+    if not np.all(np.isfinite(x)):
+        raise ValueError("x: the nodes must be finite")
     diff = x[:, None] - x[None, :]
     np.fill_diagonal(diff, 1.0)
     if np.any(diff == 0.0):
@@ -253,9 +268,9 @@ def lagrange_matrix(x_nodes, x, weights=None) -> np.ndarray:
     Parameters
     ----------
     x_nodes : array_like, shape (n,)
-        Distinct nodes.
+        Distinct, finite nodes.
     x : array_like, shape (m,)
-        Evaluation points.
+        Evaluation points, finite (outside the nodes' interval the polynomial is extrapolated).
     weights : array_like, shape (n,), optional
         :func:`barycentric_weights` of ``x_nodes``, if already computed.
 
@@ -263,9 +278,19 @@ def lagrange_matrix(x_nodes, x, weights=None) -> np.ndarray:
     -------
     numpy.ndarray, shape (m, n)
         ``B``; ``B @ f_nodes`` interpolates, exactly at the nodes (rows of the identity there).
+
+    Raises
+    ------
+    ValueError
+        If ``x_nodes`` or ``x`` is not finite, or ``weights`` does not have one entry per node.
     """
     xn = np.asarray(x_nodes, float)
     xx = np.atleast_1d(np.asarray(x, float))
+    # one reduction each (this runs at every evaluation of a Lagrange guidance)
+    if not np.all(np.isfinite(xn)):
+        raise ValueError("x_nodes: the nodes must be finite")
+    if not np.all(np.isfinite(xx)):
+        raise ValueError("x: the evaluation points must be finite")
     lam = barycentric_weights(xn) if weights is None else np.asarray(weights, float)
     if lam.shape != xn.shape:
         raise ValueError(f"weights: expected one weight per node, shape {xn.shape}, got {lam.shape}")
@@ -285,11 +310,11 @@ def lagrange_interpolate(x_nodes, f_nodes, x, weights=None):
     Parameters
     ----------
     x_nodes : array_like, shape (n,)
-        Distinct nodes.
+        Distinct, finite nodes.
     f_nodes : array_like, shape (n,) or (n, k)
         Values at the nodes (trailing dimensions allowed).
     x : array_like
-        Evaluation points.
+        Evaluation points, finite (outside the nodes' interval the polynomial is extrapolated).
     weights : array_like, shape (n,), optional
         :func:`barycentric_weights` of ``x_nodes``, if already computed.
 
@@ -301,7 +326,8 @@ def lagrange_interpolate(x_nodes, f_nodes, x, weights=None):
     Raises
     ------
     ValueError
-        If ``f_nodes`` does not have one row per node.
+        If ``f_nodes`` does not have one row per node, ``x_nodes`` or ``x`` is not finite, or ``weights``
+        does not have one entry per node.
     """
     f = np.asarray(f_nodes, float)
     xn = np.asarray(x_nodes, float)

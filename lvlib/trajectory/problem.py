@@ -35,6 +35,7 @@ from lvlib.models.wind import WindProfile
 from lvlib.trajectory.boundary import Boundary
 from lvlib.trajectory.result import TrajectoryResult
 from lvlib.trajectory.scaling import ANGLE_LIMIT
+from lvlib.util.checks import check_real
 
 __all__ = ["TrajectoryProblem", "as_problem", "Assessment", "RATE_MAX", "CONSTRAINT_HANDLING",
            "constraint_table"]
@@ -60,7 +61,8 @@ class TrajectoryProblem:
     Raises
     ------
     TypeError
-        If ``scenario`` is not a Scenario or ``qalpha_limit`` not a bool.
+        If ``scenario`` is not a Scenario, ``rate_max`` not a real number (or None) or ``qalpha_limit`` not
+        a bool.
     ValueError
         If ``rate_max`` is not positive and finite (or None).
     """
@@ -73,10 +75,7 @@ class TrajectoryProblem:
         if not isinstance(self.scenario, Scenario):
             raise TypeError(f"scenario: expected a lvlib.models.scenario.Scenario, got {type(self.scenario).__name__}")
         if self.rate_max is not None:
-            if isinstance(self.rate_max, bool) or not isinstance(self.rate_max, (int, float, np.floating)):
-                raise TypeError(f"rate_max: expected a float [rad/s] or None, got {type(self.rate_max).__name__}")
-            if not (np.isfinite(self.rate_max) and self.rate_max > 0):
-                raise ValueError(f"rate_max: must be positive and finite [rad/s] or None, got {self.rate_max!r}")
+            check_real(self.rate_max, "rate_max [rad/s, or None]", lo=0.0, lo_open=True)
             object.__setattr__(self, "rate_max", float(self.rate_max))
         if not isinstance(self.qalpha_limit, (bool, np.bool_)):
             raise TypeError(f"qalpha_limit: expected a bool, got {type(self.qalpha_limit).__name__}")

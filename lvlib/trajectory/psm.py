@@ -46,6 +46,7 @@ from lvlib.trajectory.problem import TrajectoryProblem, as_problem
 from lvlib.trajectory.result import Guidance, TrajectoryResult, package_result
 from lvlib.trajectory.scaling import ANGLE_LIMIT, LOAD_SCALE, PSM_ACCEL_SCALE, PSM_POSITION_SCALE, PSM_VELOCITY_SCALE
 from lvlib.trajectory.sqp import NLP, SQPOptions
+from lvlib.util.checks import check_bool, check_choice, check_real
 
 __all__ = ["PSMOptions", "solve_psm", "node_derivatives", "build_psm_nlp"]
 
@@ -77,8 +78,12 @@ class PSMOptions:
 
     Raises
     ------
+    TypeError
+        A number that is not a real, a choice that is not a str, ``reintegrate`` not a bool or ``sqp`` not
+        an SQPOptions.
     ValueError
-        Values outside their ranges.
+        Values outside their ranges: ``vdot_tol`` not finite and > 0, ``asin_clip`` outside (0, 1) (with
+        either inversion), ``inversion`` or ``interpolation`` not one of their choices.
     """
 
     vdot_tol: float = 1.0
@@ -89,14 +94,11 @@ class PSMOptions:
     sqp: SQPOptions = field(default_factory=SQPOptions)
 
     def __post_init__(self):
-        if not (np.isfinite(self.vdot_tol) and self.vdot_tol > 0):
-            raise ValueError("PSMOptions: vdot_tol must be positive and finite")
-        if self.inversion not in ("direction", "asin"):
-            raise ValueError(f"PSMOptions: unknown inversion {self.inversion!r}")
-        if not (0 < self.asin_clip < 1):
-            raise ValueError("PSMOptions: asin_clip must lie in (0, 1)")
-        if self.interpolation not in ("lagrange", "pchip", "linear"):
-            raise ValueError(f"PSMOptions: unknown interpolation {self.interpolation!r}")
+        check_real(self.vdot_tol, "PSMOptions: vdot_tol", lo=0.0, lo_open=True)
+        check_choice(self.inversion, "PSMOptions: inversion", ("direction", "asin"))
+        check_real(self.asin_clip, "PSMOptions: asin_clip", lo=0.0, hi=1.0, lo_open=True, hi_open=True)
+        check_choice(self.interpolation, "PSMOptions: interpolation", ("lagrange", "pchip", "linear"))
+        check_bool(self.reintegrate, "PSMOptions: reintegrate")
         if not isinstance(self.sqp, SQPOptions):
             raise TypeError(f"PSMOptions: sqp must be an SQPOptions, got {type(self.sqp).__name__}")
 

@@ -47,6 +47,7 @@ from lvlib.trajectory.guess import downrange_gravity_turn
 from lvlib.trajectory.problem import TrajectoryProblem, as_problem
 from lvlib.trajectory.result import Guidance, TrajectoryResult, package_result
 from lvlib.trajectory.scaling import ANGLE_LIMIT, LOAD_SCALE, STATE_SCALE
+from lvlib.util.checks import check_bool, check_choice, check_int, check_real
 from lvlib.util.jitter import perturb
 
 __all__ = ["ReferenceOptions", "ReferenceNLP", "reference_nlp", "solve_reference",
@@ -78,8 +79,9 @@ class ReferenceOptions:
         see Chapter 2; from a start with psi = 0 a calm-air solve stays there by symmetry either way).
     yaw_regularization : float
         With free yaw: weight of a penalty on the yaw-command increments, in (kPa rad)^2 per (deg/s)^2
-        summed over the grid, >= 0.  Default 0: the objective is the problem's alone (with the command-rate
-        bound IPOPT converges without it; a weight of 1e-4 moved the optimum by a few per cent).
+        summed over the grid, >= 0; must be 0 with ``yaw='zero'``.  Default 0: the objective is the
+        problem's alone (with the command-rate bound IPOPT converges without it; a weight of 1e-4 moved
+        the optimum by a few per cent).
     command_knots : int or None
         Commands linear between this many equally spaced knots from t_0 to t_f (>= 2; ``n_intervals``
         must be a multiple of ``command_knots - 1``): the command space of direct input programming with
@@ -87,8 +89,13 @@ class ReferenceOptions:
 
     Raises
     ------
+    TypeError
+        ``n_intervals``, ``max_iter`` or ``command_knots`` not an integer (or None for ``command_knots``),
+        ``tol`` or ``yaw_regularization`` not a real number, ``reintegrate`` not a bool, ``yaw`` not a str.
     ValueError
-        A value outside its range.
+        A value outside its range, ``n_intervals`` not a multiple of ``command_knots - 1``, or a
+        ``yaw_regularization`` other than 0 with ``yaw='zero'`` (the yaw is fixed: the weight would mean
+        nothing).
     """
 
     n_intervals: int = 100
@@ -100,22 +107,19 @@ class ReferenceOptions:
     command_knots: int | None = None
 
     def __post_init__(self):
-        if isinstance(self.n_intervals, bool) or not isinstance(self.n_intervals, (int, np.integer)):
-            raise ValueError(f"ReferenceOptions: n_intervals must be an integer, got {self.n_intervals!r}")
-        if self.n_intervals < 4:
-            raise ValueError(f"ReferenceOptions: n_intervals must be >= 4, got {self.n_intervals}")
-        if not (np.isfinite(self.tol) and self.tol > 0):
-            raise ValueError(f"ReferenceOptions: tol must be positive, got {self.tol!r}")
-        if isinstance(self.max_iter, bool) or not isinstance(self.max_iter, (int, np.integer)) or self.max_iter < 1:
-            raise ValueError(f"ReferenceOptions: max_iter must be an integer >= 1, got {self.max_iter!r}")
-        if self.yaw not in ("free", "zero"):
-            raise ValueError(f"ReferenceOptions: yaw must be 'free' or 'zero', got {self.yaw!r}")
-        if not (np.isfinite(self.yaw_regularization) and self.yaw_regularization >= 0):
-            raise ValueError(f"ReferenceOptions: yaw_regularization must be >= 0, got {self.yaw_regularization!r}")
+        check_int(self.n_intervals, "ReferenceOptions: n_intervals", lo=4)
+        check_real(self.tol, "ReferenceOptions: tol", lo=0.0, lo_open=True)
+        check_int(self.max_iter, "ReferenceOptions: max_iter", lo=1)
+        check_bool(self.reintegrate, "ReferenceOptions: reintegrate")
+        check_choice(self.yaw, "ReferenceOptions: yaw", ("free", "zero"))
+        check_real(self.yaw_regularization, "ReferenceOptions: yaw_regularization", lo=0.0)
+        if self.yaw == "zero" and self.yaw_regularization != 0:
+            raise ValueError(f"ReferenceOptions: yaw_regularization = {self.yaw_regularization!r} with yaw='zero': "
+                             "the yaw is fixed at 0, a weight on its increments means nothing (use yaw='free' "
+                             "or yaw_regularization=0)")
         k = self.command_knots
         if k is not None:
-            if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 2:
-                raise ValueError(f"ReferenceOptions: command_knots must be an integer >= 2 or None, got {k!r}")
+            check_int(k, "ReferenceOptions: command_knots", lo=2)
             if self.n_intervals % (k - 1):
                 raise ValueError(f"ReferenceOptions: n_intervals ({self.n_intervals}) must be a multiple of "
                                  f"command_knots - 1 ({k - 1})")
@@ -159,7 +163,9 @@ class ReferenceNLP:
     Raises
     ------
     TypeError
-        If ``vehicle`` or ``options`` has the wrong type.
+        If ``vehicle`` or ``options`` has the wrong type, or ``g`` is not a real number.
+    ValueError
+        If ``g`` is not finite and > 0.
     """
 
     def __init__(self, vehicle: Vehicle, g: float, options: ReferenceOptions):
@@ -169,8 +175,7 @@ class ReferenceNLP:
             raise TypeError(f"vehicle: expected a Vehicle, got {type(vehicle).__name__}")
         if not isinstance(options, ReferenceOptions):
             raise TypeError(f"options: expected ReferenceOptions, got {type(options).__name__}")
-        if not (np.isfinite(g) and g > 0):
-            raise ValueError(f"g: must be positive and finite, got {g!r}")
+        check_real(g, "g", lo=0.0, lo_open=True)
         tic = time.perf_counter()
         N = options.n_intervals
         self.n_intervals, self.options, self.solves = N, options, 0
@@ -394,6 +399,13 @@ def reference_grid(problem: TrajectoryProblem, n_intervals: int = 100) -> np.nda
     -------
     numpy.ndarray, shape (n_intervals + 1,)
         Grid times from t_0 to t_f [s].
+
+    Raises
+    ------
+    TypeError
+        If ``problem`` is neither a TrajectoryProblem nor a Scenario, or ``n_intervals`` is not an integer.
+    ValueError
+        If ``n_intervals < 4``.
     """
     sc = as_problem(problem).scenario
     ReferenceOptions(n_intervals=n_intervals)      # validates

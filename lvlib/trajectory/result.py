@@ -10,6 +10,7 @@ terminal errors below :data:`TERMINAL_POS_TOL` and :data:`TERMINAL_VEL_TOL`
 """
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
@@ -23,10 +24,11 @@ from scipy.interpolate import PchipInterpolator
 from lvlib.models.dynamics import FlightState3, evaluate3, initial_state, rhs3_function
 from lvlib.models.scenario import Scenario, check_scenario
 from lvlib.trajectory.lgl import barycentric_weights, lagrange_interpolate
+from lvlib.util.checks import check_choice, check_real
 
 __all__ = ["Guidance", "Reintegration", "TrajectoryResult", "reintegrate", "rk4_step", "package_result",
-           "guidance_kinks",
-           "TERMINAL_POS_TOL", "TERMINAL_VEL_TOL"]
+           "guidance_kinks", "check_guidance",
+           "TERMINAL_POS_TOL", "TERMINAL_VEL_TOL", "MIN_REINTEGRATION_STEPS"]
 
 InterpKind = Literal["linear", "pchip", "lagrange"]
 
@@ -34,6 +36,14 @@ InterpKind = Literal["linear", "pchip", "lagrange"]
 TERMINAL_POS_TOL = 100.0
 #: re-integrated terminal velocity error [m/s] below which a flight meets Table 3.2
 TERMINAL_VEL_TOL = 1.0
+#: fewest output samples (and RK4 steps) of :func:`reintegrate` over [t_0, t_f]: ``dt <= (t_f - t_0) / 100``
+#: (1.15 s for the book's 115 s turn).  The 0.05 s default and every step the book and the scripts use
+#: (0.05-0.4 s) are far finer; at 1.15 s, RK4 ends within a few metres of the adaptive flight (the success
+#: rule allows 100 m) and the sampled maximum load within ~1 Pa rad, while at a tenth of the turn (11.5 s)
+#: it misses by ~200 m, more than the success rule allows
+MIN_REINTEGRATION_STEPS = 100
+#: absolute tolerance [s] of :func:`check_guidance` on the coverage of an interval by the guidance's nodes
+GUIDANCE_COVERAGE_TOL = 1e-9
 
 
 @dataclass(frozen=True)
@@ -53,8 +63,11 @@ class Guidance:
 
     Raises
     ------
+    TypeError
+        ``kind`` not a str.
     ValueError
-        Node times not strictly increasing, shapes that differ, non-finite commands, unknown ``kind``.
+        Node times not finite or not strictly increasing, shapes that differ, non-finite commands, unknown
+        ``kind``.
     """
 
     t_nodes: np.ndarray
@@ -64,14 +77,13 @@ class Guidance:
 
     def __post_init__(self):
         t = np.asarray(self.t_nodes, float)
-        if t.ndim != 1 or len(t) < 2 or np.any(np.diff(t) <= 0):
-            raise ValueError("Guidance: t_nodes must be a strictly increasing 1-D array of >= 2 times")
+        if t.ndim != 1 or len(t) < 2 or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
+            raise ValueError("Guidance: t_nodes must be a finite, strictly increasing 1-D array of >= 2 times")
         if np.shape(self.theta) != t.shape or np.shape(self.psi) != t.shape:
             raise ValueError("Guidance: theta and psi must have the shape of t_nodes")
         if not (np.all(np.isfinite(self.theta)) and np.all(np.isfinite(self.psi))):
             raise ValueError("Guidance: commands must be finite")
-        if self.kind not in ("linear", "pchip", "lagrange"):
-            raise ValueError(f"Guidance: unknown interpolation {self.kind!r}")
+        check_choice(self.kind, "Guidance: kind (the interpolation)", ("linear", "pchip", "lagrange"))
 
     @cached_property
     def _weights(self) -> np.ndarray:
@@ -109,28 +121,90 @@ def guidance_kinks(guidance: Guidance) -> np.ndarray:
     return np.asarray(guidance.t_nodes, float)[1:-1].copy()
 
 
+def check_guidance(guidance: object, t0: float, t_end: float, name: str = "guidance") -> Guidance:
+    """Return a guidance after checking that it is finite and covers the interval ``[t0, t_end]``.
+
+    The one rule for flying a guidance, in 3-DOF (:func:`reintegrate`, over ``[t_0, t_f]``) and in the
+    closed-loop flight (:func:`lvlib.flight.command_plan`, over ``[t_0, t_end]``): outside its nodes a
+    guidance is held constant, which no method's solution is meant to be flown with.
+
+    Parameters
+    ----------
+    guidance : object
+        Candidate :class:`Guidance`.
+    t0, t_end : float
+        Start and end of the interval flown [s] (the turn: ``t_0`` and ``t_f`` or the flight's end), finite.
+    name : str
+        Argument name for the messages.
+
+    Returns
+    -------
+    Guidance
+        ``guidance`` itself.
+
+    Raises
+    ------
+    TypeError
+        If ``guidance`` is missing (None) or not a Guidance, or ``t0`` or ``t_end`` is not a real number.
+    ValueError
+        Non-finite node times or commands (a Guidance's arrays can be changed in place), nodes that
+        do not cover ``[t0, t_end]`` within :data:`GUIDANCE_COVERAGE_TOL` (1e-9 s), or a non-finite
+        ``t0`` or ``t_end``.
+    """
+    check_real(t0, "t0")
+    check_real(t_end, "t_end")
+    if guidance is None:
+        raise TypeError(f"{name} is missing: give the lvlib.trajectory.Guidance to fly")
+    if not isinstance(guidance, Guidance):
+        raise TypeError(f"{name} must be a lvlib.trajectory.Guidance, got {type(guidance).__name__}")
+    tn = np.asarray(guidance.t_nodes, dtype=float)
+    for k, a in (("t_nodes", tn), ("theta", guidance.theta), ("psi", guidance.psi)):
+        if not np.all(np.isfinite(np.asarray(a, dtype=float))):
+            raise ValueError(f"{name}: {k} must be finite")
+    if tn[0] > t0 + GUIDANCE_COVERAGE_TOL or tn[-1] < t_end - GUIDANCE_COVERAGE_TOL:
+        raise ValueError(f"{name}: nodes span [{tn[0]:g}, {tn[-1]:g}] s, which does not cover the turn "
+                         f"[{t0:g}, {t_end:g}] s")
+    return guidance
+
+
 def rk4_step(f: Callable, t: float, x: np.ndarray, h: float) -> np.ndarray:
     """One classical fourth-order Runge-Kutta step of ``x' = f(t, x)``.
 
     Parameters
     ----------
     f : callable
-        Right-hand side ``f(t, x) -> x'``.
+        Right-hand side ``f(t, x) -> x'``, an array of the shape of ``x``.
     t : float
         Start time.
     x : numpy.ndarray
         State at ``t``.
     h : float
-        Step.
+        Step, finite (negative steps integrate backwards).
 
     Returns
     -------
     numpy.ndarray
         State at ``t + h``.
+
+    Raises
+    ------
+    TypeError
+        If ``f`` is not callable or ``h`` is not a real number.
+    ValueError
+        If ``h`` is not finite, or ``f(t, x)`` does not have the shape of ``x`` (checked on the first
+        stage only: the check stays O(1) per step).
     """
     if not callable(f):
         raise TypeError(f"f: expected a callable f(t, x), got {type(f).__name__}")
+    try:
+        finite = math.isfinite(h)
+    except TypeError:
+        raise TypeError(f"h: expected a real step, got {type(h).__name__}") from None
+    if not finite:
+        raise ValueError(f"h: the step must be finite, got {h!r}")
     k1 = f(t, x)
+    if np.shape(k1) != np.shape(x):
+        raise ValueError(f"f: f(t, x) must return an array of the shape of x {np.shape(x)}, got {np.shape(k1)}")
     k2 = f(t + h / 2, x + h / 2 * k1)
     k3 = f(t + h / 2, x + h / 2 * k2)
     k4 = f(t + h, x + h * k3)
@@ -173,7 +247,8 @@ def reintegrate(sc: Scenario, guidance: Guidance, method: Literal["adaptive", "r
     method : {'adaptive', 'rk4'}
         DOP853 with dense output (rtol 1e-9, atol 1e-6), or classical RK4 with step ``dt``.
     dt : float
-        Output grid spacing [s] (and the RK4 step).
+        Output grid spacing [s] (and the RK4 step), in ``(0, (t_f - t_0) / MIN_REINTEGRATION_STEPS]``: at least
+        :data:`MIN_REINTEGRATION_STEPS` (100) samples, so that the grid and the RK4 step resolve the flight.
 
     Returns
     -------
@@ -182,20 +257,26 @@ def reintegrate(sc: Scenario, guidance: Guidance, method: Literal["adaptive", "r
 
     Raises
     ------
+    TypeError
+        If ``guidance`` is not a Guidance or ``dt`` not a real number.
     ValueError
         If the flight leaves the model's range (altitude outside [0, 86] km, Mach number outside the
-        aerodynamic table) or ``method`` is unknown.
+        aerodynamic table), ``method`` is unknown, ``dt`` is not finite, not > 0 or coarser than
+        ``(t_f - t_0) / MIN_REINTEGRATION_STEPS``, or ``guidance`` is not finite or does not cover
+        ``[t_0, t_f]`` (:func:`check_guidance`; it would be held constant outside its nodes).
     RuntimeError
         If the adaptive integrator fails.
     """
     check_scenario(sc)
-    if not isinstance(guidance, Guidance):
-        raise TypeError(f"guidance: expected a Guidance, got {type(guidance).__name__}")
-    if not (np.isfinite(dt) and dt > 0):
-        raise ValueError(f"dt: must be positive and finite, got {dt!r}")
+    t0, tf = sc.t0, sc.tf
+    check_guidance(guidance, t0, tf)
+    check_real(dt, "dt", lo=0.0, lo_open=True)
+    dt_max = (tf - t0) / MIN_REINTEGRATION_STEPS
+    if dt > dt_max * (1 + 1e-12):
+        raise ValueError(f"dt: must be <= (t_f - t_0) / {MIN_REINTEGRATION_STEPS} = {dt_max:g} s so that the "
+                         f"flight is resolved, got {dt!r}")
     if method not in ("adaptive", "rk4"):
         raise ValueError(f"reintegrate: unknown method {method!r}, expected 'adaptive' or 'rk4'")
-    t0, tf = sc.t0, sc.tf
     n = max(int(round((tf - t0) / dt)), 2)
     tg = np.linspace(t0, tf, n + 1)
     x0 = np.concatenate(initial_state(sc))

@@ -37,11 +37,13 @@ Example
 """
 from __future__ import annotations
 
+import numbers
 import time
 from dataclasses import dataclass
 
 import numpy as np
 
+from lvlib.util.checks import check_bool, check_int, check_real
 from lvlib.util.jitter import active, perturb
 from lvlib.util.threads import single_thread_blas
 
@@ -66,8 +68,10 @@ class SQPOptions:
 
     Raises
     ------
+    TypeError
+        ``ftol`` or ``feas_tol`` not a real number, ``maxiter`` not an integer.
     ValueError
-        Non-positive or non-finite values.
+        ``ftol`` not finite and > 0, ``maxiter < 1``, ``feas_tol`` not finite and >= 0.
     """
 
     ftol: float = 1e-9
@@ -75,12 +79,9 @@ class SQPOptions:
     feas_tol: float = 1e-6
 
     def __post_init__(self):
-        if not (np.isfinite(self.ftol) and self.ftol > 0):
-            raise ValueError(f"SQPOptions: ftol must be positive, got {self.ftol!r}")
-        if isinstance(self.maxiter, bool) or not isinstance(self.maxiter, (int, np.integer)) or self.maxiter < 1:
-            raise ValueError(f"SQPOptions: maxiter must be a positive integer, got {self.maxiter!r}")
-        if not (np.isfinite(self.feas_tol) and self.feas_tol >= 0):
-            raise ValueError(f"SQPOptions: feas_tol must be non-negative, got {self.feas_tol!r}")
+        check_real(self.ftol, "SQPOptions: ftol", lo=0.0, lo_open=True)
+        check_int(self.maxiter, "SQPOptions: maxiter", lo=1)
+        check_real(self.feas_tol, "SQPOptions: feas_tol", lo=0.0)
 
 
 @dataclass(frozen=True)
@@ -153,6 +154,10 @@ class NLP:
 
     Raises
     ------
+    TypeError
+        ``z`` or ``p`` not a CasADi symbol (``casadi.SX`` or ``casadi.MX``); ``f``, ``c_ineq``, ``c_eq``
+        (or an entry of their lists) or ``jac_ineq`` not a CasADi expression (``SX``, ``MX`` or ``DM``;
+        list entries may also be real numbers); ``name`` not a str or ``expand`` not a bool.
     ValueError
         ``z`` not a column, ``f`` not scalar, or ``jac_ineq`` of the wrong shape.
     """
@@ -160,6 +165,29 @@ class NLP:
     def __init__(self, z, f, c_ineq=None, c_eq=None, p=None, name: str = "nlp", expand: bool = False,
                  jac_ineq=None):
         import casadi as ca
+
+        symbol, expr = (ca.SX, ca.MX), (ca.SX, ca.MX, ca.DM)
+        # type checks only (O(1)): the expressions themselves are not inspected
+        if not isinstance(z, symbol):
+            raise TypeError(f"z: expected a CasADi symbol (casadi.SX or casadi.MX column), got {type(z).__name__}")
+        if not isinstance(f, expr):
+            raise TypeError(f"f: expected a CasADi expression (casadi.SX, MX or DM), got {type(f).__name__}")
+        for label, c in (("c_ineq", c_ineq), ("c_eq", c_eq)):
+            if c is None or isinstance(c, expr):
+                continue
+            if not isinstance(c, (list, tuple)):
+                raise TypeError(f"{label}: expected a CasADi expression, a list of them or None, "
+                                f"got {type(c).__name__}")
+            for i, ci in enumerate(c):
+                if isinstance(ci, (bool, np.bool_)) or not isinstance(ci, (*expr, numbers.Real)):
+                    raise TypeError(f"{label}[{i}]: expected a CasADi expression, got {type(ci).__name__}")
+        if p is not None and not isinstance(p, symbol):
+            raise TypeError(f"p: expected a CasADi symbol (casadi.SX or casadi.MX) or None, got {type(p).__name__}")
+        if jac_ineq is not None and not isinstance(jac_ineq, expr):
+            raise TypeError(f"jac_ineq: expected a CasADi expression or None, got {type(jac_ineq).__name__}")
+        if not isinstance(name, str):
+            raise TypeError(f"name: expected a str, got {type(name).__name__}")
+        check_bool(expand, "expand")
 
         def cat(c):
             if c is None:
@@ -271,8 +299,11 @@ class NLP:
 
         Raises
         ------
+        TypeError
+            ``options`` not an SQPOptions.
         ValueError
-            ``z0`` of the wrong size or not finite, ``p`` of the wrong size, a bad ``precondition``.
+            ``z0`` of the wrong size or not finite; ``lbz`` or ``ubz`` not of shape (n,) or NaN; ``lbz > ubz``
+            anywhere; ``p`` missing, of the wrong size or not finite; a bad ``precondition``.
         """
         from scipy.optimize import minimize
 
@@ -282,11 +313,25 @@ class NLP:
         if not np.all(np.isfinite(z0)):
             raise ValueError("NLP.solve: z0 must be finite")
         if self.np:
+            if p is None:
+                raise ValueError(f"NLP.solve: p is missing: the problem has {self.np} parameters")
             p = np.asarray(p, float).ravel()
             if p.shape != (self.np,):
                 raise ValueError(f"NLP.solve: p must have {self.np} entries")
+            if not np.all(np.isfinite(p)):
+                raise ValueError("NLP.solve: p must be finite")
+        if not isinstance(options, SQPOptions):
+            raise TypeError(f"NLP.solve: options must be an SQPOptions, got {type(options).__name__}")
         lb = np.full(self.nz, -np.inf) if lbz is None else np.asarray(lbz, float)
         ub = np.full(self.nz, np.inf) if ubz is None else np.asarray(ubz, float)
+        for label, b in (("lbz", lb), ("ubz", ub)):
+            if b.shape != (self.nz,):
+                raise ValueError(f"NLP.solve: {label} must have shape ({self.nz},) like z, got {b.shape}")
+            if np.any(np.isnan(b)):
+                raise ValueError(f"NLP.solve: {label} must not be NaN (use -inf/inf for no bound)")
+        if np.any(lb > ub):
+            k = int(np.argmax(lb > ub))
+            raise ValueError(f"NLP.solve: lbz > ubz at entry {k} ({lb[k]:g} > {ub[k]:g})")
         z0 = np.clip(perturb(z0, "slsqp"), lb, ub)     # the identity unless a harness asks for perturbed starts
         if precondition is None:
             T, k = None, 0

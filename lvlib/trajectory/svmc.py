@@ -37,9 +37,13 @@ from lvlib.trajectory.problem import TrajectoryProblem
 from lvlib.trajectory.result import TrajectoryResult
 from lvlib.trajectory.scaling import LOAD_SCALE, VMC_PREY_SCALE, VMC_REFERENCE_POINT_SCALE
 from lvlib.trajectory.vmc import Subspace, VMCOptions, VMCProblem, VMCSolution
+from lvlib.util.checks import check_int, check_real
 from lvlib.util.jitter import perturb
 
 __all__ = ["CorrectionOptions", "CorrectionQP", "solve_svmc", "svmc_from_problem"]
+
+#: the constraint-correction QP's default cvxpy solver (a requirement of cvxpy >= 1.4, always installed with it)
+DEFAULT_SOLVER = "CLARABEL"
 
 
 @dataclass(frozen=True)
@@ -63,7 +67,7 @@ class CorrectionOptions:
     penalty : float
         Weight of the QP's elastic slack.
     solver : str
-        cvxpy solver name.
+        cvxpy solver name (any case, as cvxpy takes it), one of ``cvxpy.installed_solvers()``.
     improve_steps : int
         Cost-improvement steps after feasibility (0 = the dissertation's algorithm, which stops at the
         first feasible subspace); each linearizes the load and the constraints at the current feasible
@@ -79,8 +83,14 @@ class CorrectionOptions:
 
     Raises
     ------
+    TypeError
+        A count that is not an integer, a number that is not a real, ``solver`` not a str.
     ValueError
-        Values outside their ranges.
+        ``max_iter``, ``improve_steps`` or ``restore_steps`` < 0; ``move_fraction`` outside (0, 1]; a
+        floor, ``penalty`` or ``improve_rtol`` not finite and > 0; ``regularization`` not finite and >= 0;
+        not ``0 < shrink < 1 < grow`` (finite); ``solver`` not installed (not in
+        ``cvxpy.installed_solvers()``; cvxpy, and with it the check, is imported only for a solver other
+        than the default CLARABEL, which cvxpy requires and so is always installed with it).
     """
 
     max_iter: int = 30
@@ -91,19 +101,36 @@ class CorrectionOptions:
     shrink: float = 0.5
     grow: float = 1.5
     penalty: float = 1e3
-    solver: str = "CLARABEL"
+    solver: str = DEFAULT_SOLVER
     improve_steps: int = 0
     improve_rtol: float = 1e-3
     regularization: float = 0.1
     restore_steps: int = 3
 
     def __post_init__(self):
-        if self.max_iter < 0:
-            raise ValueError("CorrectionOptions: max_iter must be >= 0")
-        if not (0 < self.move_fraction <= 1):
-            raise ValueError("CorrectionOptions: move_fraction must lie in (0, 1]")
-        if min(self.floor_w, self.floor_xr, self.floor_c) <= 0:
-            raise ValueError("CorrectionOptions: floors must be positive")
+        check_int(self.max_iter, "CorrectionOptions: max_iter", lo=0)
+        check_real(self.move_fraction, "CorrectionOptions: move_fraction", lo=0.0, hi=1.0, lo_open=True)
+        for name in ("floor_w", "floor_xr", "floor_c"):
+            check_real(getattr(self, name), f"CorrectionOptions: {name}", lo=0.0, lo_open=True)
+        check_real(self.shrink, "CorrectionOptions: shrink", lo=0.0, hi=1.0, lo_open=True, hi_open=True)
+        check_real(self.grow, "CorrectionOptions: grow", lo=1.0, lo_open=True)
+        check_real(self.penalty, "CorrectionOptions: penalty", lo=0.0, lo_open=True)
+        if not isinstance(self.solver, str):
+            raise TypeError(f"CorrectionOptions: solver must be a cvxpy solver name (str), "
+                            f"got {type(self.solver).__name__}")
+        if self.solver.upper() != DEFAULT_SOLVER:
+            # cvxpy (1.2 s to import) only for another solver: the default is one of cvxpy's own requirements,
+            # and the default options are built when lvlib is imported
+            import cvxpy as cp
+
+            installed = cp.installed_solvers()
+            if self.solver.upper() not in installed:       # cvxpy's solve() upper-cases the name too
+                raise ValueError(f"CorrectionOptions: solver {self.solver!r} is not an installed cvxpy solver; "
+                                 f"installed: {', '.join(installed)}")
+        check_int(self.improve_steps, "CorrectionOptions: improve_steps", lo=0)
+        check_real(self.improve_rtol, "CorrectionOptions: improve_rtol", lo=0.0, lo_open=True)
+        check_real(self.regularization, "CorrectionOptions: regularization", lo=0.0)
+        check_int(self.restore_steps, "CorrectionOptions: restore_steps", lo=0)
 
 
 class CorrectionQP:

@@ -63,6 +63,7 @@ from lvlib.trajectory.problem import TrajectoryProblem, as_problem
 from lvlib.trajectory.result import Guidance, TrajectoryResult, package_result
 from lvlib.trajectory.scaling import ALTITUDE_SCALE, LOAD_SCALE, VMC_PREY_SCALE, VMC_REFERENCE_POINT_SCALE
 from lvlib.trajectory.sqp import NLP, SQPOptions
+from lvlib.util.checks import check_bool, check_choice, check_int, check_real
 
 __all__ = ["VMCOptions", "Subspace", "VMCProblem", "VMCSolution", "solve_vmc", "end_elimination",
            "MIN_NODES"]
@@ -93,9 +94,10 @@ class VMCOptions:
     prey : {'smooth', 'nodes'}
         Parametrization of the prey correction (module docstring).
     n_modes : int
-        Smooth prey-correction modes per axis ('smooth' only; capped at N - 1 = n_nodes - 2).
+        Smooth prey-correction modes per axis ('smooth' only; capped at N - 1 = n_nodes - 2), >= 0;
+        0: the cubic prey is never corrected (only the reference point moves in the sequential VMC).
     elastic_penalty : float
-        Weight of the slack that relaxes every constraint in the subspace NLP.
+        Weight of the slack that relaxes every constraint in the subspace NLP, > 0.
     graph : {'mx', 'sx'}
         CasADi graph type ('mx' builds fast).
     expand : bool
@@ -109,8 +111,15 @@ class VMCOptions:
 
     Raises
     ------
+    TypeError
+        A field of the wrong kind: a number that is not a real (an integer for ``n_modes``), ``v_bounds``
+        not a pair, a choice that is not a str, ``expand`` or ``reintegrate`` not a bool, ``sqp`` not an
+        SQPOptions.
     ValueError
-        Any value outside its range.
+        Any value outside its range: ``vdot_tol``, ``elastic_penalty`` not finite and > 0; ``k_ref`` or
+        ``v_bounds`` not finite, ``lo < 1 < hi`` not met; ``theta_max`` outside (0, pi/2); ``asin_clip``
+        outside (0, 1); ``n_modes < 0``; ``consistency``, ``prey``, ``graph`` or ``interp`` not one of
+        their choices.
     """
 
     vdot_tol: float = 1.0
@@ -129,29 +138,28 @@ class VMCOptions:
     sqp: SQPOptions = field(default_factory=SQPOptions)
 
     def __post_init__(self):
-        if not (np.isfinite(self.vdot_tol) and self.vdot_tol > 0):
-            raise ValueError("VMCOptions: vdot_tol must be positive")
-        if self.consistency not in ("vdot", "norm"):
-            raise ValueError("VMCOptions: consistency must be 'vdot' or 'norm'")
-        if not np.isfinite(self.k_ref):
-            raise ValueError("VMCOptions: k_ref must be finite")
-        lo, hi = self.v_bounds
-        if not (np.isfinite(lo) and np.isfinite(hi) and lo < 1.0 < hi):
-            raise ValueError("VMCOptions: need finite v_bounds with lo < 1 < hi")
-        if not (0 < self.theta_max < np.pi / 2):
-            raise ValueError("VMCOptions: theta_max must lie in (0, pi/2)")
-        if not (0 < self.asin_clip < 1):
-            raise ValueError("VMCOptions: asin_clip must lie in (0, 1)")
-        if self.graph not in ("mx", "sx"):
-            raise ValueError("VMCOptions: graph must be 'mx' or 'sx'")
-        if self.interp not in ("lagrange", "pchip", "linear"):
-            raise ValueError(f"VMCOptions: unknown interpolation {self.interp!r}")
+        check_real(self.vdot_tol, "VMCOptions: vdot_tol", lo=0.0, lo_open=True)
+        check_choice(self.consistency, "VMCOptions: consistency", ("vdot", "norm"))
+        check_real(self.k_ref, "VMCOptions: k_ref")
+        try:
+            lo, hi = self.v_bounds
+        except (TypeError, ValueError):
+            raise TypeError(f"VMCOptions: v_bounds must be a pair (lo, hi), got {self.v_bounds!r}") from None
+        check_real(lo, "VMCOptions: v_bounds[0]")
+        check_real(hi, "VMCOptions: v_bounds[1]")
+        if not (lo < 1.0 < hi):
+            raise ValueError(f"VMCOptions: need finite v_bounds with lo < 1 < hi, got {self.v_bounds!r}")
+        check_real(self.theta_max, "VMCOptions: theta_max", lo=0.0, hi=np.pi / 2, lo_open=True, hi_open=True)
+        check_real(self.asin_clip, "VMCOptions: asin_clip", lo=0.0, hi=1.0, lo_open=True, hi_open=True)
+        check_choice(self.prey, "VMCOptions: prey", ("smooth", "nodes"))
+        check_int(self.n_modes, "VMCOptions: n_modes", lo=0)
+        check_real(self.elastic_penalty, "VMCOptions: elastic_penalty", lo=0.0, lo_open=True)
+        check_choice(self.graph, "VMCOptions: graph", ("mx", "sx"))
+        check_bool(self.expand, "VMCOptions: expand")
+        check_choice(self.interp, "VMCOptions: interp", ("lagrange", "pchip", "linear"))
+        check_bool(self.reintegrate, "VMCOptions: reintegrate")
         if not isinstance(self.sqp, SQPOptions):
             raise TypeError(f"VMCOptions: sqp must be an SQPOptions, got {type(self.sqp).__name__}")
-        if self.prey not in ("smooth", "nodes"):
-            raise ValueError("VMCOptions: prey must be 'smooth' or 'nodes'")
-        if self.n_modes < 0:
-            raise ValueError("VMCOptions: n_modes must be >= 0")
 
 
 @dataclass(frozen=True)
@@ -169,13 +177,17 @@ class Subspace:
     Raises
     ------
     ValueError
-        Non-finite values.
+        ``x_r`` without 3 entries, ``c`` whose size is not a multiple of 3, non-finite values.
     """
 
     x_r: np.ndarray
     c: np.ndarray
 
     def __post_init__(self):
+        if np.size(self.x_r) != 3:
+            raise ValueError(f"Subspace: x_r must have 3 entries, got shape {np.shape(self.x_r)}")
+        if np.size(self.c) % 3:
+            raise ValueError(f"Subspace: c must have 3 columns (X, Y, Z), got shape {np.shape(self.c)}")
         object.__setattr__(self, "x_r", np.asarray(self.x_r, float).reshape(3))
         object.__setattr__(self, "c", np.asarray(self.c, float).reshape(-1, 3))
         if not (np.all(np.isfinite(self.x_r)) and np.all(np.isfinite(self.c))):

@@ -12,7 +12,7 @@ import numbers
 
 import numpy as np
 
-__all__ = ["check_real", "check_int", "check_seed", "check_bool", "check_frequencies", "check_matrix"]
+__all__ = ["check_real", "check_int", "check_seed", "check_bool", "check_choice", "check_frequencies", "check_matrix"]
 
 
 def check_real(value: object, name: str, lo: float | None = None, hi: float | None = None,
@@ -143,6 +143,38 @@ def check_bool(value: object, name: str) -> bool:
     if not isinstance(value, (bool, np.bool_)):
         raise TypeError(f"{name} must be True or False, got {type(value).__name__} {value!r}")
     return bool(value)
+
+
+def check_choice(value: object, name: str, choices: tuple[str, ...]) -> str:
+    """Return ``value`` if it is one of the strings ``choices``.
+
+    Parameters
+    ----------
+    value : object
+        The argument (a str).
+    name : str
+        Its name, for the message.
+    choices : tuple of str
+        The allowed values.
+
+    Returns
+    -------
+    str
+        The value.
+
+    Raises
+    ------
+    TypeError
+        If ``value`` is not a str.
+    ValueError
+        If it is not one of ``choices``.
+    """
+    allowed = ", ".join(repr(c) for c in choices)
+    if not isinstance(value, str):
+        raise TypeError(f"{name} must be one of {allowed}, got {type(value).__name__} {value!r}")
+    if value not in choices:
+        raise ValueError(f"{name} must be one of {allowed}, got {value!r}")
+    return value
 
 
 def check_frequencies(omega: object, name: str = "omega", positive: bool = False) -> np.ndarray:
