@@ -54,6 +54,7 @@ JOBS: tuple[Job, ...] = (
     Job("vmc_perturbation", writes=("vmc_perturbation_published.json",)),
     Job("vmc_cases", writes=("vmc_cases.json",), reads=("flyable_guidance.json",)),
     Job("vmc_sweeps", writes=("vmc_sweeps.json",), reads=("flyable_guidance.json",)),
+    Job("smooth_guidance", writes=("smooth_guidance.json",), reads=("flyable_guidance.json",)),
     Job("pipeline_jitter", writes=("pipeline_jitter.json",), reads=("methods_timing.json",)),
     Job("scheduling_vehicle", writes=("scheduling_vehicle.json",), reads=("flyable_guidance.json",)),
     Job("scheduling_vertices", writes=("scheduling_vertices.json",), reads=("scheduling_vehicle.json",)),

@@ -5,6 +5,7 @@ Nothing in :mod:`lvlib.models`, :mod:`lvlib.trajectory` or :mod:`lvlib.control` 
 - :mod:`lvlib.experiments.dissertation` the dissertation's published numbers (the comparison targets)
 - :mod:`lvlib.experiments.provenance`   provenance of the data files (import-closure source hashes)
 - :mod:`lvlib.experiments.vmc_study`    the two sequential-VMC configurations of Chapter 3, summaries
+- :mod:`lvlib.experiments.smooth_study` the smoothed yardstick and the flown guidance of Chapters 2-3 (settings, data)
 - :mod:`lvlib.experiments.table42`      the designs of Table 4.2 and their sampled / mu robustness
 - :mod:`lvlib.experiments.calibration`  the weight calibrations of Chapter 4 (weights -> margins)
 - :mod:`lvlib.experiments.scheduling_study` the choices of section 4.4 (trajectory flown, weights, grids)
@@ -16,5 +17,6 @@ The modules are imported by name (``from lvlib.experiments import table42``); th
 re-exports nothing, so that importing one harness does not import the others.
 """
 
-__all__ = ["dissertation", "provenance", "vmc_study", "table42", "calibration", "scheduling_study", "flight_study",
+__all__ = ["dissertation", "provenance", "vmc_study", "smooth_study", "table42", "calibration", "scheduling_study",
+           "flight_study",
            "tracking", "scorecard"]

@@ -63,6 +63,19 @@ from lvlib.trajectory.result import (
     reintegrate,
     rk4_step,
 )
+from lvlib.trajectory.smooth import (
+    VERTICAL_END,
+    CommandMetrics,
+    DeltaVBudget,
+    SmoothGuidance,
+    SmoothNLP,
+    SmoothOptions,
+    command_metrics,
+    delta_v_budget,
+    smooth_nlp,
+    solve_lexicographic,
+    solve_minmax_attitude,
+)
 from lvlib.trajectory.sqp import NLP, SQPOptions, SQPResult, solve_nlp
 from lvlib.trajectory.svmc import CorrectionOptions, CorrectionQP, solve_svmc, svmc_from_problem
 from lvlib.trajectory.vmc import Subspace, VMCOptions, VMCProblem, VMCSolution, end_elimination, solve_vmc
@@ -73,6 +86,9 @@ __all__ = [
     # methods and their options
     "solve_vmc", "solve_svmc", "solve_dip", "solve_psm", "solve_reference",
     "VMCOptions", "CorrectionOptions", "DIPOptions", "PSMOptions", "ReferenceOptions", "SQPOptions",
+    # smooth guidance: the lexicographic smoothness stage, attitude and rate as states, what a vehicle feels
+    "solve_lexicographic", "solve_minmax_attitude", "SmoothOptions", "SmoothGuidance", "SmoothNLP", "smooth_nlp",
+    "command_metrics", "CommandMetrics", "delta_v_budget", "DeltaVBudget", "VERTICAL_END",
     # the result type
     "TrajectoryResult", "Guidance", "Reintegration", "reintegrate", "package_result", "check_guidance",
     "TERMINAL_POS_TOL", "TERMINAL_VEL_TOL", "MIN_REINTEGRATION_STEPS",
