@@ -12,6 +12,8 @@ Modules (lowest first):
 - :mod:`lvlib.scheduling.discrete`   ZOH and delay, discrete-loop margins, precomputed per-step
   matrices for fast stepping
 - :mod:`lvlib.scheduling.channels`   pitch and yaw (by symmetry) gimbal signs; the roll decision
+- :mod:`lvlib.scheduling.coordinates` shared state coordinates of vertex controllers, tested directly
+- :mod:`lvlib.scheduling.stability`  the sampled time-varying loop: common Lyapunov LMI, transition matrix
 
 Typical use::
 
@@ -34,6 +36,7 @@ from lvlib.scheduling.analysis import (
     smoothness,
 )
 from lvlib.scheduling.channels import PITCH_SIGN, YAW_SIGN, channel_commands, gimbal_deflections
+from lvlib.scheduling.coordinates import SHARED_RATIO, Similarity, shared_coordinates, similarity
 from lvlib.scheduling.discrete import (
     DiscreteFrozenMargins,
     DiscreteSchedule,
@@ -54,6 +57,15 @@ from lvlib.scheduling.polytopic import (
     controller_distance,
     polytopic_controller,
     realization_distance,
+)
+from lvlib.scheduling.stability import (
+    ClosedLoopSteps,
+    LyapunovResult,
+    TransitionGrowth,
+    closed_loop_steps,
+    common_lyapunov,
+    lyapunov_decrease,
+    transition_growth,
 )
 from lvlib.scheduling.vertices import (
     MU_ALPHA_FLOOR,
@@ -81,6 +93,10 @@ __all__ = [
     # discrete time
     "tustin", "zoh", "w_plane", "discrete_loop", "discrete_margins", "DiscreteFrozenMargins",
     "discrete_frozen_margins", "discrete_sampled_stability", "DiscreteSchedule", "discretize_schedule", "check_dt",
+    # shared coordinates; the time-varying sampled loop
+    "SHARED_RATIO", "Similarity", "similarity", "shared_coordinates",
+    "ClosedLoopSteps", "closed_loop_steps", "LyapunovResult", "common_lyapunov", "lyapunov_decrease",
+    "TransitionGrowth", "transition_growth",
     # channels
     "PITCH_SIGN", "YAW_SIGN", "gimbal_deflections", "channel_commands",
 ]

@@ -210,72 +210,68 @@ def _closed_loop(Pp: np.ndarray, Gp: np.ndarray, F: np.ndarray, Gam: np.ndarray,
 class LyapunovResult:
     """A common quadratic Lyapunov function searched over a grid of steps (:func:`common_lyapunov`).
 
-    The LMI, in the scaled coordinates of the steps: minimize ``s`` over symmetric ``P`` subject to
-    ``I <= P <= cond_max I`` and ``(Phi_k^T P Phi_k - P) / dt <= s I`` at every grid step.  ``s < 0``
-    means ``V(z) = z^T P z`` decreases at every grid step (rate ``-s`` per second relative to
-    ``lambda_max(P)``).
+    The LMI, in the scaled coordinates of the steps: find a symmetric ``P`` with ``I <= P <= cond_max I``
+    and ``Phi_k^T P Phi_k <= (1 - 2 a dt) P`` at every grid step, ``a`` the required decay rate of
+    ``V(z) = z^T P z`` [1/s].  Feasible means ``V`` decreases at every grid step by at least that rate,
+    whatever the order in which the steps follow one another.
 
     Attributes
     ----------
     t : numpy.ndarray
         Grid times [s].
-    s : float
-        Optimal ``s`` [1/s] (``nan`` if the solver failed).
+    decay : float
+        Required decay rate ``a`` [1/s].
+    feasible : bool
+        Whether the solver found such a ``P`` (status ``optimal``).
     P : numpy.ndarray
-        The solution (``nan`` if the solver failed), shape (m, m).
+        The solution (``nan`` if none), shape (m, m).
     cond_max : float
         Bound on the condition number of ``P`` [-].
     solver : str
         CVXPY solver.
     status : str
-        Solver status.
+        Solver status (``optimal``, ``infeasible``, ``optimal_inaccurate``, ``error: ...``).
     solve_s : float
         Wall-clock time of the solve [s].
-    tol : float
-        Margin that ``s`` must beat to count as negative [1/s] (above the solver's tolerance).
     """
 
     t: np.ndarray
-    s: float
+    decay: float
+    feasible: bool
     P: np.ndarray
     cond_max: float
     solver: str
     status: str
     solve_s: float
-    tol: float
-
-    @property
-    def feasible(self) -> bool:
-        """Whether the LMI is strictly feasible with margin: ``s < -tol``."""
-        return bool(np.isfinite(self.s) and self.s < -self.tol)
 
 
-def common_lyapunov(steps: ClosedLoopSteps, cond_max: float = 1e4, solver: str = "CLARABEL",
-                    tol: float = 1e-6) -> LyapunovResult:
-    """Search a common quadratic Lyapunov function for the grid of steps given (an LMI, CVXPY).
+def common_lyapunov(steps: ClosedLoopSteps, decay: float = 0.01, cond_max: float = 1e4,
+                    solver: str = "CLARABEL") -> LyapunovResult:
+    """Search a common quadratic Lyapunov function for the grid of steps given (a feasibility LMI, CVXPY).
 
     Parameters
     ----------
     steps : ClosedLoopSteps
         The grid (e.g. :meth:`ClosedLoopSteps.select` of the flight's steps).
+    decay : float
+        Required decay rate ``a`` of ``V`` [1/s], >= 0 and < ``1 / (2 dt)``.
     cond_max : float
         Upper bound on ``P`` (its lower bound is ``I``): the largest condition number allowed, > 1.
     solver : {"CLARABEL", "SCS"}
         CVXPY solver (both ship with CVXPY).
-    tol : float
-        Margin on ``s`` for a feasible verdict [1/s], > 0.
 
     Returns
     -------
     LyapunovResult
-        The optimum ``s`` and ``P``.
+        ``feasible`` only for an ``optimal`` status (an inaccurate solution is not a certificate; check any
+        ``P`` with :func:`lyapunov_decrease`).
 
     Raises
     ------
     TypeError
         If ``steps`` is not a :class:`ClosedLoopSteps`.
     ValueError
-        Bad ``cond_max``, ``solver`` or ``tol``.
+        Bad ``decay``, ``cond_max`` or ``solver``.
     """
     import time
 
@@ -283,33 +279,43 @@ def common_lyapunov(steps: ClosedLoopSteps, cond_max: float = 1e4, solver: str =
 
     if not isinstance(steps, ClosedLoopSteps):
         raise TypeError(f"steps must be a ClosedLoopSteps, got {type(steps).__name__}")
+    decay = check_real(decay, "decay", lo=0.0, hi=0.5 / steps.dt, hi_open=True)
     cond_max = check_real(cond_max, "cond_max", lo=1.0, lo_open=True)
     solver = check_choice(solver, "solver", LMI_SOLVERS)
-    tol = check_real(tol, "tol", lo=0.0, lo_open=True)
     m = steps.order
     eye = np.eye(m)
-    P = cp.Variable((m, m), symmetric=True)
-    s = cp.Variable()
+    iu = np.triu_indices(m)
+    nv = iu[0].size
+    E = np.zeros((m * m, nv))                  # vec(P) = E p, p the upper triangle of P
+    E[iu[0] * m + iu[1], np.arange(nv)] = 1.0
+    E[iu[1] * m + iu[0], np.arange(nv)] = 1.0
+    p = cp.Variable(nv)
+    P = cp.reshape(E @ p, (m, m), order="C")
     cons = [P >> eye, P << cond_max * eye]
+    shrink = (1.0 - 2.0 * decay * steps.dt) * np.eye(m * m)
     for Ph in steps.Phi:
-        M = (Ph.T @ P @ Ph - P) / steps.dt
-        cons.append(0.5 * (M + M.T) << s * eye)
-    prob = cp.Problem(cp.Minimize(s), cons)
+        # vec(Phi^T P Phi - (1 - 2 a dt) P) = (Phi^T kron Phi^T - (1 - 2 a dt) I) vec(P): one constant matrix
+        M = cp.reshape(((np.kron(Ph.T, Ph.T) - shrink) @ E) @ p, (m, m), order="C")
+        cons.append(0.5 * (M + M.T) << 0)
+    prob = cp.Problem(cp.Minimize(0), cons)
     tic = time.perf_counter()
     try:
         prob.solve(solver=solver)
     except cp.error.SolverError as exc:
-        return LyapunovResult(steps.t, float("nan"), np.full((m, m), np.nan), cond_max, solver, f"error: {exc}",
-                              time.perf_counter() - tic, tol)
+        return LyapunovResult(steps.t, decay, False, np.full((m, m), np.nan), cond_max, solver, f"error: {exc}",
+                              time.perf_counter() - tic)
     sec = time.perf_counter() - tic
-    ok = prob.status in ("optimal", "optimal_inaccurate") and P.value is not None
-    return LyapunovResult(steps.t, float(s.value) if ok else float("nan"),
-                          np.asarray(P.value, float) if ok else np.full((m, m), np.nan), cond_max, solver,
-                          str(prob.status), sec, tol)
+    has = prob.status in ("optimal", "optimal_inaccurate") and p.value is not None
+    return LyapunovResult(steps.t, decay, prob.status == "optimal",
+                          (E @ p.value).reshape(m, m) if has else np.full((m, m), np.nan), cond_max, solver,
+                          str(prob.status), sec)
 
 
 def lyapunov_decrease(steps: ClosedLoopSteps, P: np.ndarray) -> np.ndarray:
-    """``lambda_max((Phi_k^T P Phi_k - P) / dt)`` at every step [1/s]: the check of a ``P`` off its grid.
+    """Growth rate of ``V(z) = z^T P z`` at every step, ``log(lambda_max(P^-1 Phi_k^T P Phi_k)) / (2 dt)`` [1/s].
+
+    The check of a ``P`` off its grid: all negative means ``sqrt(V)`` shrinks at every step, and the
+    largest value bounds the decay rate everywhere (a certificate computed without the solver).
 
     Parameters
     ----------
@@ -321,7 +327,7 @@ def lyapunov_decrease(steps: ClosedLoopSteps, P: np.ndarray) -> np.ndarray:
     Returns
     -------
     numpy.ndarray
-        Shape (N,); all negative means ``z^T P z`` decreases at every step.
+        Shape (N,) [1/s].
 
     Raises
     ------
@@ -338,11 +344,12 @@ def lyapunov_decrease(steps: ClosedLoopSteps, P: np.ndarray) -> np.ndarray:
     P = 0.5 * (P + P.T)
     if np.linalg.eigvalsh(P).min() <= 0:
         raise ValueError("P must be positive definite")
+    L = np.linalg.cholesky(P)                  # P = L L^T; ||L^T Phi L^-T||_2^2 = lambda_max(P^-1 Phi^T P Phi)
     out = np.empty(steps.t.size)
     for a in range(0, steps.t.size, 2000):
-        Ph = steps.Phi[a:a + 2000]
-        M = (np.swapaxes(Ph, 1, 2) @ P @ Ph - P) / steps.dt
-        out[a:a + 2000] = np.linalg.eigvalsh(0.5 * (M + np.swapaxes(M, 1, 2)))[:, -1]
+        Q = L.T[None] @ steps.Phi[a:a + 2000]
+        Q = np.linalg.solve(L[None], np.swapaxes(Q, 1, 2)).swapaxes(1, 2)
+        out[a:a + 2000] = np.log(np.linalg.norm(Q, 2, axis=(1, 2))) / steps.dt
     return out
 
 
