@@ -71,6 +71,13 @@ JOBS: tuple[Job, ...] = (
         reads=("flyable_guidance.json", "scheduling_vertices.json", "scheduling_discrete.json"), alone=True),
     Job("campaign_dispersion", writes=("campaign_dispersion.json",),
         reads=("flyable_guidance.json", "scheduling_vertices.json", "scheduling_discrete.json"), alone=True),
+    Job("scheduling_set2", writes=("scheduling_set2.json",),
+        reads=("scheduling_vehicle.json", "scheduling_vertices.json", "scheduling_checks.json",
+               "scheduling_discrete.json", "flight_bench.json")),
+    Job("scheduling_stability", writes=("scheduling_stability.json",),
+        reads=("scheduling_vehicle.json", "scheduling_vertices.json", "scheduling_discrete.json",
+               "scheduling_set2.json")),
+    Job("bench_vertices", writes=("vertices_bench.json",), reads=("scheduling_vehicle.json",), alone=True),
     Job("bench_control"),   # a console benchmark: writes no data file, runs only when named
 )
 
