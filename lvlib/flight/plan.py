@@ -138,6 +138,11 @@ class CommandPlan:
         The 3-DOF plan from lift-off (:func:`planned_flight`).
     blend_speed : float
         ``V_b`` of the frame [m/s].
+    theta_guid, psi_guid : numpy.ndarray or None
+        The attitude the flight is judged against [rad], shape (n + 1,): the guidance (0 before ``t0``).  The
+        pointing error of the flight's monitors is the body axis against this attitude.  None (default): the
+        command itself (a plan whose command is the guidance; a shaped command, :mod:`lvlib.flight.shaping`,
+        differs from the guidance it makes the loop follow).
     """
 
     t: np.ndarray
@@ -150,12 +155,19 @@ class CommandPlan:
     guidance: Guidance
     flight: FlightState3
     blend_speed: float = BLEND_SPEED
+    theta_guid: np.ndarray | None = None
+    psi_guid: np.ndarray | None = None
 
     def __post_init__(self) -> None:
+        if (self.theta_guid is None) != (self.psi_guid is None):
+            raise ValueError("theta_guid, psi_guid: give both or neither")
+        if self.theta_guid is None:
+            object.__setattr__(self, "theta_guid", np.asarray(self.theta_cmd, dtype=float))
+            object.__setattr__(self, "psi_guid", np.asarray(self.psi_cmd, dtype=float))
         t = np.asarray(self.t, dtype=float)
         if t.ndim != 1 or t.size < 2 or not np.all(np.isfinite(t)):
             raise ValueError("t must be a finite 1-D array of at least two sample times")
-        for f in ("theta_cmd", "psi_cmd", "theta_frame", "psi_frame"):
+        for f in ("theta_cmd", "psi_cmd", "theta_frame", "psi_frame", "theta_guid", "psi_guid"):
             a = np.asarray(getattr(self, f), dtype=float)
             if a.shape != t.shape or not np.all(np.isfinite(a)):
                 raise ValueError(f"{f} must be finite with one value per sample time, shape {t.shape}, got {a.shape}")

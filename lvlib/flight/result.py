@@ -33,7 +33,7 @@ MONITORS: tuple[str, ...] = (
 #: Quantities recorded at every controller sample (before the step's update).
 OUTPUTS: tuple[str, ...] = (
     "t", "q", "mach", "alpha", "beta", "alpha_t", "qalpha",
-    "error_pitch", "error_yaw", "error",       # body-axis pointing error (rigid body against the command)
+    "error_pitch", "error_yaw", "error",       # body-axis pointing error (rigid body against the plan's guidance)
     "meas_pitch", "meas_yaw",                 # controller input y: sensed attitude relative to the frame
     "ref_pitch", "ref_yaw",                   # controller input r: commanded attitude relative to the frame
     "u_pitch", "u_yaw",                       # controller outputs at this sample (applied from the next)

@@ -224,13 +224,13 @@ def _build_step(model: Rigid6Model, n_c: int, dt: float, substeps: int, rigid_st
     st = model.state
     nx = lay.size
     XP = ca.SX.sym("xp", nx + N_PARAMS)
-    U = ca.SX.sym("u", 6)
+    U = ca.SX.sym("u", 8)
     nm = (n_c + 1) * (n_c + 2)
     Mf = ca.SX.sym("m", nm)
     X, P = XP[:nx], XP[nx:]
     pert = Perturbation6.from_vector(P[:_NP6], 3)
     a_om, a_ze, dmax, rmax, b_p, b_y = (P[_NP6 + i] for i in range(6))
-    t, thc, psc, thf, psf, settle = (U[i] for i in range(6))
+    t, thc, psc, thf, psf, settle, thg, psg = (U[i] for i in range(8))
     n6 = lay.n6
     x6 = X[:n6]
     act = X[lay.actuator]
@@ -243,9 +243,10 @@ def _build_step(model: Rigid6Model, n_c: int, dt: float, substeps: int, rigid_st
     xb, yb, zb = C
     xc = body_axis(thc, psc, CASADI)
     xf = body_axis(thf, psf, CASADI)
+    xg = body_axis(thg, psg, CASADI)                # the attitude the flight is judged against (the guidance)
     y_p, y_y, _ = _rot(xf, xb, yb, zb, ca)
     r_p, r_y, _ = _rot(xf, xc, yb, zb, ca)
-    e_p, e_y, e_ang = _rot(xb, xc, yb, zb, ca)
+    e_p, e_y, e_ang = _rot(xb, xg, yb, zb, ca)
     md = model.modes
     ez, ey = x6[st.eta_z], x6[st.eta_y]
     bend_p = ca.dot(ca.DM(md.psi_pitch), ez)
@@ -487,7 +488,8 @@ class FlightSimulator:
         self._step, self._chunk, self._fold = self._vm if compiled is None else compiled
         self.build_time = time.perf_counter() - tic
         settle = (plan.t >= plan.t0 + criteria.settle_after_turn - 1e-9).astype(float)
-        self._U = np.vstack([plan.t, plan.theta_cmd, plan.psi_cmd, plan.theta_frame, plan.psi_frame, settle])
+        self._U = np.vstack([plan.t, plan.theta_cmd, plan.psi_cmd, plan.theta_frame, plan.psi_frame, settle,
+                             plan.theta_guid, plan.psi_guid])
 
     # ------------------------------------------------------------------------------------------
     @property
