@@ -540,7 +540,24 @@ class FlightSimulator:
 
         Returns the final [state; params] (monitors including the last sample reached), the states
         (N, m + 1, n_x) or None, the outputs at the kept samples (N, n_kept, n_out) or None, the kept
-        sample indices, and the index m of the last sample reached.
+        sample indices, and the index m of the last sample reached.  Summaries only: ``fold`` on
+        buffers (:meth:`_run_last_only`); one flight with histories: ``chunk`` on buffers
+        (:meth:`_run_one`); many flights with histories: :meth:`_run_reference`.  The three give the
+        same numbers.
+        """
+        if not keep_states and log_every is None:
+            XP, k = self._run_last_only(XP, controller)
+            return self._finish(XP, controller, k, None, None, None)
+        if XP.shape[1] == 1:
+            return self._run_one(XP, controller, keep_states, log_every)
+        return self._run_reference(XP, controller, keep_states, log_every)
+
+    def _run_reference(self, XP: np.ndarray, controller: FlightController, keep_states: bool,
+                       log_every: int | None):
+        """:meth:`_run` through CasADi's Python call, chunk by chunk (the reference of :meth:`_run_one`).
+
+        Each chunk's results come back as ``DM`` objects, converted and transposed; many flights are
+        one mapped call per chunk.  Same arguments and returns as :meth:`_run`.
         """
         n, K = self.plan.n_steps, self.options.chunk
         N = XP.shape[1]
@@ -583,6 +600,80 @@ class FlightSimulator:
             if np.all(XP[ic] > 0):
                 break
         return self._finish(XP, controller, k, states, logs if log_every is not None else None, kept)
+
+    def _run_one(self, XP: np.ndarray, controller: FlightController, keep_states: bool, log_every: int | None):
+        """:meth:`_run` of one flight on preallocated buffers: ``chunk`` writes its states and outputs in place.
+
+        One array holds every sample's [state; params] (row ``k``: sample ``k``, the column-major
+        ``(n_xp, K)`` result of a chunk is the C-contiguous block of rows ``k + 1 .. k + K``), another
+        every sample's outputs; each chunk's inputs are the previous chunk's last row, the rows of the
+        plan's commands and the controller's matrices (:meth:`FlightController.matrices_into`), and
+        nothing is converted or copied per chunk.  The remainder (fewer than ``chunk`` samples) is
+        stepped one sample at a time with ``step``, the last sample reached as :meth:`_finish` does:
+        the same calls as :meth:`_run_reference` on the same numbers.  The flight stops at the end of
+        the first chunk in which it failed (its history up to there); a flight that enters a chunk
+        already failed keeps that chunk's input as its final state (frozen).
+        """
+        n, K = self.plan.n_steps, self.options.chunk
+        nxp, nx, no = XP.shape[0], self.layout.size, len(OUTPUTS)
+        ic = self.layout.monitors.start + MONITORS.index("fail_code")
+        nm = (self.layout.n_c + 1) * (self.layout.n_c + 2)
+        X = np.empty((n + 1, nxp))                      # [state; params] at every sample
+        Y = np.empty((n + 1, no))                       # outputs at every sample
+        X[0] = XP[:, 0]
+        u_rows = np.ascontiguousarray(self._U[:, :n + 1].T)
+        m_in = np.empty((K, nm))
+        work = np.empty((K, self.layout.n_c + 1, self.layout.n_c + 2))
+        x_end = X[0]                                    # the state the flight ends with
+        k, stopped = 0, False
+        if n >= K:
+            cbuf, chunk = self._chunk.buffer()
+            cbuf.set_arg(2, memoryview(m_in))
+        while n - k >= K:
+            cbuf.set_arg(0, memoryview(X[k]))
+            cbuf.set_arg(1, memoryview(u_rows[k:k + K]))
+            cbuf.set_res(0, memoryview(X[k + 1:k + K + 1]))
+            cbuf.set_res(1, memoryview(Y[k:k + K]))
+            controller.matrices_into(k, k + K, m_in, work)
+            chunk()
+            x_end = X[k] if X[k, ic] > 0 else X[k + K]  # failed in an earlier chunk: frozen
+            k += K
+            if x_end[ic] > 0:
+                stopped = True
+                break
+        sbuf, step = self._step.buffer()
+        x_next = np.empty(nxp)
+        if k < n and not stopped:                       # the remainder, one sample at a time
+            controller.matrices_into(k, n, m_in, work)
+            for j in range(n - k):
+                sbuf.set_arg(0, memoryview(X[k + j]))
+                sbuf.set_arg(1, memoryview(u_rows[k + j]))
+                sbuf.set_arg(2, memoryview(m_in[j]))
+                sbuf.set_res(0, memoryview(X[k + j + 1]))
+                sbuf.set_res(1, memoryview(Y[k + j]))
+                step()
+            x_end = X[k] if X[k, ic] > 0 else X[n]
+            k = n
+        # the outputs and monitors at the last sample reached (as _finish)
+        m_last = np.empty((1, nm))
+        controller.matrices_into(k, k + 1, m_last, work)
+        x_end = x_end.copy()
+        sbuf.set_arg(0, memoryview(x_end))
+        sbuf.set_arg(1, memoryview(u_rows[k]))
+        sbuf.set_arg(2, memoryview(m_last))
+        sbuf.set_res(0, memoryview(x_next))
+        sbuf.set_res(1, memoryview(Y[k]))
+        step()
+        mon = self.layout.monitors
+        if not x_end[ic] > 0:
+            x_end[mon] = x_next[mon]
+        X[k, mon] = x_end[mon]
+        states = X[None, :k + 1, :nx].copy() if keep_states else None
+        logs = kept = None
+        if log_every is not None:
+            kept = np.concatenate([np.arange(0, k, log_every), [k]])
+            logs = Y[None, :k + 1] if log_every == 1 else Y[None, kept]
+        return x_end[:, None], states, logs, kept, k
 
     def _run_last_only(self, XP: np.ndarray, controller: FlightController) -> tuple[np.ndarray, int]:
         """Chunks of ``fold`` on preallocated buffers (no per-call allocation, nothing copied out)."""
@@ -670,13 +761,35 @@ class FlightSimulator:
             Invalid parameters (the entry named), more than one parameter vector, a controller of the
             wrong size.
         """
+        return self._fly(params, controller, self._run)
+
+    def _fly_reference(self, params: FlightParams | np.ndarray | None = None,
+                       controller: FlightController | None = None) -> Flight6:
+        """:meth:`fly` stepped by :meth:`_run_reference` (CasADi's Python call per chunk): the same flight.
+
+        Parameters
+        ----------
+        params : FlightParams or array_like, optional
+            As :meth:`fly`.
+        controller : FlightController, optional
+            As :meth:`fly`.
+
+        Returns
+        -------
+        Flight6
+            As :meth:`fly`.
+        """
+        return self._fly(params, controller, self._run_reference)
+
+    def _fly(self, params, controller, run) -> Flight6:
+        """:meth:`fly` with the histories stepped by ``run`` (:meth:`_run` or :meth:`_run_reference`)."""
         P = self._params(params)
         if P.shape[0] != 1:
             raise ValueError(f"params: fly() takes one parameter vector, got {P.shape[0]} (use fly_batch)")
         K = self._check_controller(controller)
         XP = np.concatenate([self.initial_state(), P[0]])[:, None]
         tic = time.perf_counter()
-        XPf, states, Y, kept, m = self._run(XP, K, True, 1)
+        XPf, states, Y, kept, m = run(XP, K, True, 1)
         wall = time.perf_counter() - tic
         outputs = {name: Y[0, :, i].copy() for i, name in enumerate(OUTPUTS)}
         mon = XPf[self.layout.monitors, 0]
