@@ -302,3 +302,91 @@ def test_flight_simulator_assembles_the_same_flight(sim, nominal):
     f = sim2.fly()
     np.testing.assert_array_equal(f.t, nominal.t)
     np.testing.assert_array_equal(f.state, nominal.state)
+
+
+def _assert_same_flight(a, b):
+    """Two flights equal bit for bit: times, states, every output, monitor and the verdict."""
+    np.testing.assert_array_equal(a.t, b.t)
+    np.testing.assert_array_equal(a.state, b.state)
+    assert a.outputs.keys() == b.outputs.keys()
+    for k in a.outputs:
+        np.testing.assert_array_equal(a.outputs[k], b.outputs[k], err_msg=k)
+    assert a.monitors.keys() == b.monitors.keys()
+    np.testing.assert_array_equal([a.monitors[m] for m in lf.MONITORS], [b.monitors[m] for m in lf.MONITORS])
+    assert (a.verdict.passed, a.verdict.failure) == (b.verdict.passed, b.verdict.failure)
+    assert a.verdict.checks.keys() == b.verdict.checks.keys()
+    for k in a.verdict.checks:
+        np.testing.assert_array_equal(np.array(a.verdict.checks[k], dtype=float),
+                                      np.array(b.verdict.checks[k], dtype=float), err_msg=k)
+
+
+def _assert_batch_holds_the_flight(batch, i, f):
+    """Flight ``i`` of a batch with histories at every sample is the flight ``f`` of ``fly``."""
+    np.testing.assert_array_equal(batch.t_log, f.t)
+    for j, name in enumerate(lf.OUTPUTS):
+        np.testing.assert_array_equal(batch.logs[i, j], f.outputs[name], err_msg=name)
+    np.testing.assert_array_equal(batch.monitors[i], [f.monitors[m] for m in lf.MONITORS])
+    np.testing.assert_array_equal(batch.x_end[i], f.state[-1])
+
+
+def test_fly_on_buffers_is_the_reference_path_nominal(sim, nominal):
+    """``fly`` (the chunk evaluated on preallocated buffers) against the former path (CasADi's Python call
+    per chunk, kept as ``_fly_reference``) and against ``fly_batch`` with histories at every sample: the
+    whole case-4 flight bit for bit."""
+    assert not nominal.failed
+    _assert_same_flight(nominal, sim._fly_reference())
+    _assert_batch_holds_the_flight(sim.fly_batch(lf.FlightParams.nominal(SC).vector()[None], log_every=1), 0, nominal)
+
+
+def test_fly_on_buffers_is_the_reference_path_failed_and_decimated(short_sim):
+    """A flight that fails (too little deflection: it stops at the end of the chunk where it failed)
+    and the nominal one, alone, in a batch of one and in a batch of two (the mapped reference path),
+    with histories at every sample and decimated."""
+    P = np.stack([_params(delta_max=np.deg2rad(0.05)), _params()])
+    fail, ok = short_sim.fly(P[0]), short_sim.fly(P[1])
+    assert fail.failed and fail.t.size < short_sim.plan.n_steps + 1 and not ok.failed
+    _assert_same_flight(fail, short_sim._fly_reference(P[0]))
+    _assert_same_flight(ok, short_sim._fly_reference(P[1]))
+    _assert_batch_holds_the_flight(short_sim.fly_batch(P[:1], log_every=1), 0, fail)
+    pair = short_sim.fly_batch(P, log_every=7)
+    for i in range(2):
+        one = short_sim.fly_batch(P[i:i + 1], log_every=7)
+        n = one.t_log.size - 1                  # in the pair a failed flight's log goes on past its end
+        np.testing.assert_array_equal(one.logs[0, :, :n], pair.logs[i, :, :n])
+        np.testing.assert_array_equal(one.t_log[:n], pair.t_log[:n])
+        if i == 1:
+            np.testing.assert_array_equal(one.logs[0], pair.logs[i])
+        np.testing.assert_array_equal(one.monitors[0], pair.monitors[i])
+        np.testing.assert_array_equal(one.x_end[0], pair.x_end[i])
+        assert one.t_log[-1] == (fail, ok)[i].t[-1]
+        np.testing.assert_array_equal(one.t_log[:-1], (fail, ok)[i].t[:-1:7])
+
+
+def test_fly_on_buffers_is_the_reference_path_remainder_and_early_failure(open_loop):
+    """The virtual machine and a plan that is not a whole number of chunks (10.5 s: 100 samples stepped
+    one at a time), from rest, diverging open loop, failing at the first sample (a pointing error beyond
+    the divergence bound) and already failed at lift-off (its state frozen)."""
+    sim = open_loop
+    assert sim.plan.n_steps % sim.options.chunk and sim.backend == "vm"
+    lay = sim.layout
+    x_held = sim.initial_state()
+    x_held[lay.controller_pitch] = np.deg2rad(2.0)
+    x_tilt = sim.initial_state()
+    x_tilt[7] = np.deg2rad(30.0)                                        # theta: 30 deg off the vertical
+    x_failed = sim.initial_state()
+    x_failed[lay.monitors.start + lf.MONITORS.index("fail_code")] = 1.0
+    x_failed[lay.monitors.start + lf.MONITORS.index("fail_time")] = 0.0
+    x_failed[7] = np.deg2rad(1.0)
+    flights = []
+    for x0 in (None, x_held, x_tilt, x_failed):
+        sim.x0 = x0
+        try:
+            a, b = sim.fly(), sim._fly_reference()
+        finally:
+            sim.x0 = None
+        _assert_same_flight(a, b)
+        flights.append(a)
+    assert not flights[0].failed and flights[0].t.size == sim.plan.n_steps + 1
+    assert flights[1].failed and flights[1].t.size < sim.plan.n_steps + 1
+    assert flights[2].failed and flights[2].monitors["fail_time"] == 0.0 and flights[2].t.size == sim.options.chunk + 1
+    assert flights[3].failed and flights[3].t.size == sim.options.chunk + 1
