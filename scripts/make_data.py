@@ -64,9 +64,6 @@ JOBS: tuple[Job, ...] = (
         reads=("scheduling_vehicle.json", "scheduling_vertices.json")),
     Job("flight_study", writes=("flight_case4.json",),
         reads=("flyable_guidance.json", "scheduling_vertices.json", "scheduling_discrete.json")),
-    Job("flight_shaped", writes=("flight_shaped.json",),
-        reads=("smooth_guidance.json", "vmc_cases.json", "scheduling_vertices.json", "scheduling_set2.json",
-               "scheduling_discrete.json")),
     Job("bench_scheduling", writes=("scheduling_bench.json",),
         reads=("scheduling_vehicle.json", "scheduling_vertices.json", "scheduling_discrete.json"), alone=True),
     Job("bench_flight", writes=("flight_bench.json",),
@@ -82,6 +79,9 @@ JOBS: tuple[Job, ...] = (
         reads=("scheduling_vehicle.json", "scheduling_vertices.json", "scheduling_discrete.json",
                "scheduling_set2.json")),
     Job("bench_vertices", writes=("vertices_bench.json",), reads=("scheduling_vehicle.json",), alone=True),
+    Job("flight_shaped", writes=("flight_shaped.json",),
+        reads=("smooth_guidance.json", "vmc_cases.json", "scheduling_vertices.json", "scheduling_set2.json",
+               "scheduling_discrete.json")),
     Job("bench_control"),   # a console benchmark: writes no data file, runs only when named
 )
 
