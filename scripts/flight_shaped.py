@@ -114,7 +114,8 @@ def fly(case: int, name: str, M) -> tuple[dict, lf.Flight6, lf.FlightSimulator]:
     t_set = sim.plan.t0 + sim.criteria.settle_after_turn
     out = {"guidance": guidance, "path": path, "controller": controller, "label": sf.CONTROLLER_LABELS[controller],
            "verdict": _verdict(f.verdict), "monitors": {k: float(v) for k, v in f.monitors.items()},
-           "t_end": float(f.t[-1]), "build_s": build, "fly_s": f.wall_time, "plan_qalpha_max": None}
+           "t_end": float(f.t[-1]), "build_s": build, "fly_s": f.wall_time,
+           "plan_qalpha_max": float(np.max(sim.plan.flight.qalpha[sim.plan.flight.t >= sim.plan.t0 - 1e-9]))}
     if not f.failed:
         md = lf.miss_decomposition(sim.model.scenario, sim.plan, f)
         out["miss"] = {"norms": {k: {"dr": round(a, 4), "dv": round(b, 5)} for k, (a, b) in md.norms().items()}}
@@ -125,7 +126,6 @@ def fly(case: int, name: str, M) -> tuple[dict, lf.Flight6, lf.FlightSimulator]:
         w = f.t >= t_set - 1e-9
         k = int(np.argmax(np.where(w, e, -np.inf)))
         out["worst_error_t"] = float(f.t[k])
-    out["plan_qalpha_max"] = float(np.max(sim.plan.flight.qalpha[sim.plan.flight.t >= sim.plan.t0 - 1e-9]))
     return out, f, sim
 
 
